@@ -1,0 +1,5 @@
+import sys
+
+from wbl_mujoco.cli import main
+
+sys.exit(main())
