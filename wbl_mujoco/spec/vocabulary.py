@@ -189,7 +189,7 @@ class Keyframe:
 
 
 def keyframes(n: int) -> tuple[Keyframe, ...]:
-    """All keyframes of an N x N grid in the spec's domain order: q0_0 .. q{N-1}_{N-1}, swing, stop."""
+    """All keyframes of an N x N grid in domain order: q0_0 .. q{N-1}_{N-1}, swing, stop."""
     if n < 1:
         raise ValueError(f"number of levels must be >= 1, got {n}")
     normal = tuple(Keyframe(v, l) for v in range(n) for l in range(n))

@@ -23,7 +23,7 @@ from typing import Any
 from wbl_mujoco.exceptions import Unrealizable
 from wbl_mujoco.synth.automaton import Automaton, State
 from wbl_mujoco.synth.fixpoint import cpre
-from wbl_mujoco.synth.game import GOAL, Game
+from wbl_mujoco.synth.game import GOAL
 from wbl_mujoco.synth.gr1 import Solution
 
 
