@@ -46,7 +46,10 @@ TULIP_SNIPPET = """
 import json, sys, time, io, contextlib
 with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
     from tulip import spec as tspec, synth
+    from tulip.interfaces import omega as tomega
 d = json.loads(sys.stdin.read())
+for side in ("env_vars", "sys_vars"):  # JSON lists back to (lo, hi): a list is an enum in TuLiP
+    d[side] = {k: tuple(v) if isinstance(v, list) else v for k, v in d[side].items()}
 def make():
     s = tspec.GRSpec(env_vars=d["env_vars"], sys_vars=d["sys_vars"], env_init=d["env_init"],
                      sys_init=d["sys_init"], env_safety=d["env_safety"],
@@ -57,10 +60,14 @@ def make():
 with contextlib.redirect_stdout(io.StringIO()):
     t0 = time.perf_counter(); ok = synth.is_realizable(make(), solver="omega")
     t_real = time.perf_counter() - t0
-    t0 = time.perf_counter(); m = synth.synthesize(make(), solver="omega")
+    # omega's solve + transducer + enumeration, as synth.synthesize runs them; TuLiP 1.4's
+    # later conversion to a MealyMachine rejects out-of-range integers and is left out.
+    t0 = time.perf_counter()
+    m = tomega.synthesize_enumerated_streett(make()) if ok else None
     t_full = time.perf_counter() - t0
 print(json.dumps({"realizable": bool(ok), "real": t_real, "full": t_full,
-                  "states": len(m.states) if m is not None else 0}))
+                  "states": m.number_of_nodes() if m is not None else 0,
+                  "transitions": m.number_of_edges() if m is not None else 0}))
 """
 
 
@@ -71,8 +78,8 @@ def _tulip_formula(f: Formula, spec: GR1Spec) -> str:
         kind = spec.variables[f.var].domain.kind
         if kind == "bool":
             s = f.var if (f.op == "=") == bool(f.value) else f"!{f.var}"
-        elif kind == "enum":
-            s = f'{f.var} {f.op} "{f.value}"'
+        elif kind == "enum":  # as its value index: TuLiP 1.4 fails mapping string strategies
+            s = f"{f.var} {f.op} {spec.variables[f.var].domain.index(f.value)}"
         else:
             s = f"{f.var} {f.op} {f.value}"
         return f"X({s})" if f.next else f"({s})"
@@ -98,7 +105,7 @@ def tulip_payload(spec: GR1Spec) -> dict:
             return "boolean"
         if v.domain.kind == "int":
             return [v.domain.values[0], v.domain.values[-1]]
-        return list(v.domain.values)
+        return [0, v.domain.size - 1]
 
     out = {
         "env_vars": {v.name: dom(v) for v in spec.env_vars},
@@ -161,7 +168,7 @@ def main() -> None:
           f"TuLiP+omega {'installed' if have_tulip else 'not installed (see docstring)'}")
     head = (f"{'N':>3} {'keyfr':>6} {'states':>7} {'trans':>7} | {'ours real':>10} "
             f"{'ours full':>10} | {'gr1py full':>10} {'ratio':>9} | {'tulip real':>10} "
-            f"{'tulip full':>10} {'ratio':>9}")
+            f"{'tulip full':>10} {'ratio':>9} {'tulip st/tr':>12}")
     print(head)
     print("-" * len(head))
     for n in args.levels:
@@ -174,12 +181,15 @@ def main() -> None:
         if have_tulip:
             t = run_external(TULIP_SNIPPET, json.dumps(tulip_payload(spec)), args.timeout)
         g_full = g.get("full") if g and "error" not in g else None
+        g_cell = fmt(g_full) if n <= args.gr1py_max_levels else "         -"
         t_real = t.get("real") if t and "error" not in t else None
         t_full = t.get("full") if t and "error" not in t else None
         g_ratio = ratio(g, "full", full) if n <= args.gr1py_max_levels else "  skipped"
         t_ratio = ratio(t, "full", full) if have_tulip else "      n/a"
+        t_size = f"{t['states']}/{t['transitions']}" if t_full is not None else "-"
         print(f"{n:>3} {n * n + 2:>6} {states:>7} {trans:>7} | {real:10.3f} {full:10.3f} | "
-              f"{fmt(g_full)} {g_ratio} | {fmt(t_real)} {fmt(t_full)} {t_ratio}", flush=True)
+              f"{g_cell} {g_ratio} | {fmt(t_real)} {fmt(t_full)} {t_ratio} {t_size:>12}",
+              flush=True)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,25 @@
+"""Geometry the phase-space planner shares with the world builder (DESIGN.md sections 3, 5).
+
+World frame: x forward (walking direction), y left, z up, [m]. The world helper imports these
+to place the props the modes need; the planner reads them through :class:`PlannerParams`.
+
+Ceiling handle (PM, the swing over a cracked tread): a horizontal bar along y, centred at
+x = gap centre (the cracked tread's ``x_center``), y = 0, at height
+z = ``height`` of the tread before the gap + :data:`HANDLE_HEIGHT`. With the nominal CoM height
+0.88 m the hand-to-CoM pendulum length is 2.0 - 0.88 = 1.12 m, omega_PM = sqrt(g / 1.12)
+= 2.96 rad/s; the bar spans |y| <= :data:`HANDLE_HALF_WIDTH` so either hand reaches it.
+
+Side rails (MMCM, huge rise/drop): a rail on each side at y = +/- :data:`RAIL_Y` whose top
+surface follows the treads at :data:`RAIL_HEIGHT` above the tread below it. The hand pushes
+down on its top (contact normal +z in the world frame).
+"""
+
+from __future__ import annotations
+
+GRAVITY = 9.81  # [m/s^2]
+HANDLE_HEIGHT = 2.0  # [m] above the tread before the gap
+HANDLE_HALF_WIDTH = 0.3  # [m] half length of the handle bar along y
+HANDLE_RADIUS = 0.02  # [m] bar radius (the grasp site targets the bar axis)
+RAIL_Y = 0.40  # [m] lateral position of the left rail (the right one is at -RAIL_Y)
+RAIL_HEIGHT = 0.90  # [m] rail top above the tread below it
+FOOT_HALF_LENGTH = 0.11  # [m] half length of the sole along x (keeps footholds on a tread)
