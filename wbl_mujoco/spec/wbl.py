@@ -117,10 +117,9 @@ def wbl_spec(levels: int = 3, keyframes_owner: KeyframeOwner = "env") -> GR1Spec
     spec.add(q_safety, "S5'", f, f"G((q in {{swing, stop}} & X e normal) -> X q in {resume})")
 
     # S6, S7: the event keyframes.
-    q_inv_init = q_init if q_owner is Owner.SYS else "env_init"
-    invariant(q_inv_init, q_safety, "S6", iff(eq("e", EnvAction.SC), eq("q", SWING)),
+    invariant(q_init, q_safety, "S6", iff(eq("e", EnvAction.SC), eq("q", SWING)),
               "G(sc <-> q = swing)")
-    invariant(q_inv_init, q_safety, "S7", iff(eq("e", EnvAction.HA), eq("q", STOP)),
+    invariant(q_init, q_safety, "S7", iff(eq("e", EnvAction.HA), eq("q", STOP)),
               "G(ha <-> q = stop)")
 
     # The mode of each contact action.
