@@ -43,7 +43,7 @@ print(json.dumps({"realizable": ok, "real": t_build + t_real, "full": t_build + 
 """
 
 TULIP_SNIPPET = """
-import json, sys, time, io, contextlib
+import json, sys, time, io, contextlib, threading
 with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
     from tulip import spec as tspec, synth
     from tulip.interfaces import omega as tomega
@@ -57,17 +57,25 @@ def make():
                      sys_prog=d["sys_prog"])
     s.moore = False; s.plus_one = False; s.qinit = r"\\A \\E"
     return s
-with contextlib.redirect_stdout(io.StringIO()):
-    t0 = time.perf_counter(); ok = synth.is_realizable(make(), solver="omega")
-    t_real = time.perf_counter() - t0
-    # omega's solve + transducer + enumeration, as synth.synthesize runs them; TuLiP 1.4's
-    # later conversion to a MealyMachine rejects out-of-range integers and is left out.
-    t0 = time.perf_counter()
-    m = tomega.synthesize_enumerated_streett(make()) if ok else None
-    t_full = time.perf_counter() - t0
-print(json.dumps({"realizable": bool(ok), "real": t_real, "full": t_full,
-                  "states": m.number_of_nodes() if m is not None else 0,
-                  "transitions": m.number_of_edges() if m is not None else 0}))
+result = {}
+def work():
+    with contextlib.redirect_stdout(io.StringIO()):
+        t0 = time.perf_counter(); ok = synth.is_realizable(make(), solver="omega")
+        t_real = time.perf_counter() - t0
+        # omega's solve + transducer + enumeration, as synth.synthesize runs them; TuLiP 1.4's
+        # later conversion to a MealyMachine rejects out-of-range integers and is left out.
+        t0 = time.perf_counter()
+        m = tomega.synthesize_enumerated_streett(make()) if ok else None
+        t_full = time.perf_counter() - t0
+    result.update(realizable=bool(ok), real=t_real, full=t_full,
+                  states=m.number_of_nodes() if m is not None else 0,
+                  transitions=m.number_of_edges() if m is not None else 0)
+# omega parses TuLiP's one conjunction of all clauses recursively: give it a deep stack
+sys.setrecursionlimit(1_000_000)
+threading.stack_size(1 << 29)
+t = threading.Thread(target=work)
+t.start(); t.join()
+print(json.dumps(result))
 """
 
 
