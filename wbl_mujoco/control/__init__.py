@@ -1,1 +1,64 @@
-"""control"""
+"""Whole-body control: mink IK references + Pinocchio/ProxSuite inverse-dynamics QP -> torques.
+
+Public API:
+
+- :class:`WholeBodyController`: the closed loop (``reset(data)``, per phase
+  ``set_support(SupportSet)``, per tick ``set_references(TaskReferences)`` then
+  ``step(data) -> ControlInfo`` before ``mujoco.mj_step``).
+- Value types: :class:`CoMReference`, :class:`FrameReference`, :class:`TaskReferences`,
+  :class:`SupportSet` (and ``DOUBLE_SUPPORT``, ``LEFT_SUPPORT``, ``RIGHT_SUPPORT``),
+  :class:`JointReference`, :class:`ControllerGains`.
+- Building blocks: :class:`ReferenceIK` (mink layer), :class:`WholeBodyQP`, :class:`QPResult`,
+  :class:`RobotKinematics`, contacts :class:`SurfaceContact` / :class:`PointContact`, and the
+  tasks in :mod:`wbl_mujoco.control.tasks`.
+- Test trajectories and trials: :class:`Trial`, :class:`Push`, :func:`stand_plan`,
+  :func:`sway_plan`, :class:`SingleStep`.
+"""
+
+from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
+from wbl_mujoco.control.controller import ControlInfo, WholeBodyController, sole_corners
+from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.ik import ReferenceIK
+from wbl_mujoco.control.kinematics import RobotKinematics
+from wbl_mujoco.control.references import (
+    DOUBLE_SUPPORT,
+    LEFT_SUPPORT,
+    RIGHT_SUPPORT,
+    CoMReference,
+    FrameReference,
+    JointReference,
+    SupportSet,
+    TaskReferences,
+)
+from wbl_mujoco.control.step_plan import SingleStep
+from wbl_mujoco.control.trial import Phase, Push, Trial, TrialResult, stand_plan, sway_plan
+from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
+
+__all__ = [
+    "DOUBLE_SUPPORT",
+    "LEFT_SUPPORT",
+    "RIGHT_SUPPORT",
+    "CoMReference",
+    "Contact",
+    "ControlInfo",
+    "ControllerGains",
+    "FrameReference",
+    "JointReference",
+    "Phase",
+    "PointContact",
+    "Push",
+    "QPResult",
+    "ReferenceIK",
+    "RobotKinematics",
+    "SingleStep",
+    "SupportSet",
+    "SurfaceContact",
+    "TaskReferences",
+    "Trial",
+    "TrialResult",
+    "WholeBodyController",
+    "WholeBodyQP",
+    "sole_corners",
+    "stand_plan",
+    "sway_plan",
+]

@@ -63,7 +63,7 @@ def parse_scenario(
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise fail(source, "toml", "toml", f"malformed TOML: {exc}") from None
+        raise fail(source, "file", "toml", f"malformed TOML: {exc}") from None
     grid = KeyframeGrid(levels)
     _check_keys(source, "file", doc, TOP_KEYS)
     name = _get(source, "name", doc, "name", str, default_name)
