@@ -1,0 +1,52 @@
+"""Treads and step commands built by hand for the phase-space planner tests."""
+
+from __future__ import annotations
+
+from wbl_mujoco.phase_space.commands import DEFAULT_ACTION, StepCommand
+from wbl_mujoco.spec.vocabulary import MODE_OF_ACTION, EnvAction, Keyframe
+from wbl_mujoco.world.scenario import Tread
+
+E = EnvAction
+STOP, SWING = Keyframe(special="stop"), Keyframe(special="swing")
+
+
+def make_treads(spec: list[tuple]) -> list[Tread]:
+    """spec: (rise, length, crack, human_s) per tread; tread 0 is centred on x = 0. A cracked
+    tread keeps the height of the tread before it; the next rise is measured from there."""
+    out, x, z = [], None, 0.0
+    for i, (rise, length, crack, human) in enumerate(spec):
+        x = -length / 2.0 if x is None else x
+        z = z if crack else z + rise
+        out.append(Tread(i, rise, length, crack, human, x, z))
+        x += length
+    return out
+
+
+def cmd(k: int, e: EnvAction, q: Keyframe, frm: int, to: int) -> StepCommand:
+    s = DEFAULT_ACTION[e]
+    return StepCommand(k, e, q, s, MODE_OF_ACTION[s], frm, to)
+
+
+def mixed() -> tuple[list[Tread], list[StepCommand]]:
+    """Moderate and huge stairs, one crack (tread 5) and one human (tread 10)."""
+    treads = make_treads([
+        (0.0, 0.6, False, None), (0.05, 0.6, False, None), (0.08, 0.6, False, None),
+        (0.15, 0.6, False, None), (0.05, 0.6, False, None), (0.0, 0.6, True, None),
+        (0.0, 0.6, False, None), (-0.06, 0.6, False, None), (-0.15, 0.7, False, None),
+        (0.04, 0.6, False, None), (0.0, 0.6, False, 2.0), (0.06, 0.6, False, None),
+        (0.0, 0.5, False, None), (-0.03, 0.6, False, None),
+    ])
+    q = Keyframe
+    steps = [
+        (E.MU, q(1, 1), 0, 1), (E.MU, q(1, 1), 1, 2), (E.HU, q(0, 1), 2, 3),
+        (E.MU, q(0, 1), 3, 4), (E.SC, SWING, 4, 6), (E.MD, q(1, 1), 6, 7),
+        (E.HD, q(1, 2), 7, 8), (E.MU, q(1, 1), 8, 9), (E.HA, STOP, 9, 9),
+        (E.MU, q(2, 1), 9, 10), (E.MU, q(2, 1), 10, 11), (E.MU, q(2, 0), 11, 12),
+        (E.MD, q(2, 1), 12, 13),
+    ]
+    return treads, [cmd(k, *s) for k, s in enumerate(steps)]
+
+
+def flat(n: int = 6, v: int = 1) -> tuple[list[Tread], list[StepCommand]]:
+    treads = make_treads([(0.0, 0.6, False, None)] * (n + 1))
+    return treads, [cmd(k, E.MU, Keyframe(v, 1), k, k + 1) for k in range(n)]

@@ -1,0 +1,310 @@
+"""Whole plans: keyframe cells, energies, the swing, the stop, MMCM cones, lateral timing,
+continuity, feet and contacts, measured independently on the sampled references."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from phase_fixtures import STOP, E, cmd, flat, make_treads, mixed
+from scipy.optimize import brentq
+
+from wbl_mujoco.phase_space import KeyframeGrid, PlanError, StepCommand, plan_steps
+from wbl_mujoco.phase_space.geometry import HANDLE_HEIGHT
+from wbl_mujoco.phase_space.mode import HYP, eval_piece
+from wbl_mujoco.spec.vocabulary import Keyframe, Mode, SysAction
+
+GRID = KeyframeGrid()
+
+
+@pytest.fixture(scope="module")
+def plan():
+    treads, commands = mixed()
+    return plan_steps(commands, treads, GRID)
+
+
+@pytest.fixture(scope="module")
+def treads():
+    return mixed()[0]
+
+
+def _time_at_x(plan, t0: float, t1: float, x: float) -> float:
+    return brentq(lambda t: plan.com(t)[0][0] - x, t0, t1, xtol=1e-12)
+
+
+def _foot_contacts(plan):
+    return [c for c in plan.contact_schedule if c.limb.endswith("foot")]
+
+
+def test_every_planned_step_lies_in_its_keyframe_cell(plan) -> None:
+    assert [s.command.p for s in plan.steps].count(Mode.PM) == 1
+    feet = _foot_contacts(plan)
+    for st in plan.steps:
+        c = st.command
+        cell = GRID.cell(c.q)
+        # measured on the references: apex where the CoM passes the foot / the handle
+        if c.p is Mode.SLM:
+            ts = np.linspace(st.t_start, st.t_end, 400)
+            apex = min(abs(plan.com(t)[1][0]) for t in ts)
+        elif c.p is Mode.PM:
+            xh = plan.extras["handles"][c.k][0]
+            apex = plan.com(_time_at_x(plan, st.grasp, st.release, xh))[1][0]
+        else:
+            t_a = _time_at_x(plan, st.t_start, st.t_end, st.foothold[0])
+            apex = plan.com(t_a)[1][0]
+        # step length: from the contact schedule (landing - stance), PM: the flight
+        if c.p is Mode.PM:
+            off = [f.t1 for f in feet if st.t_start < f.t1 < st.t_end]
+            on = [f.t0 for f in feet if st.t_start < f.t0 <= st.t_end]
+            length = plan.com(min(on))[0][0] - plan.com(max(off))[0][0]
+        else:
+            landing = [f for f in feet if abs(f.t0 - st.t_end) < 1e-9 or (
+                c.p is Mode.SLM and st.t_start < f.t0 < st.t_end)]
+            length = landing[0].position[0] - st.foothold[0]
+        assert apex == pytest.approx(st.apex_velocity, abs=1e-6)
+        assert length == pytest.approx(st.step_length, abs=1e-6)
+        assert cell.contains(apex, length), (c, apex, length, cell)
+
+
+def test_pipm_orbital_energy_is_conserved_along_each_step(plan) -> None:
+    checked = 0
+    for st, w in zip(plan.steps, plan.extras["omega"], strict=True):
+        if st.command.p is not Mode.PIPM:
+            continue
+        segs = [s for s in plan.segments if s.k == st.command.k and s.model is Mode.PIPM]
+        for seg in segs:
+            energies = []
+            for t in np.linspace(seg.t0, seg.t1, 40)[1:-1]:
+                (x, _, z), (xd, _, _), (xdd, _, _) = plan.com(t)
+                energies.append(0.5 * xd * xd - 0.5 * w * w * (x - st.foothold[0]) ** 2)
+                assert xdd == pytest.approx(w * w * (x - st.foothold[0]), abs=1e-9)
+            assert np.ptp(energies) < 1e-10
+            checked += 1
+        # omega comes from the step's CoM line: g / w^2 is its height over the foot
+        z_line = plan.path.eval(st.foothold[0])[0]
+        assert 9.81 / w**2 == pytest.approx(z_line - st.foothold[2], abs=1e-9)
+        assert 0.8 < z_line - st.foothold[2] < 0.97
+    assert checked >= 8
+
+
+def test_pipm_com_moves_on_a_line_between_blends(plan) -> None:
+    st = plan.steps[5]
+    seg = next(s for s in plan.segments if s.k == 5)
+    ts = np.linspace(seg.t0, seg.t1, 9)[2:-2]
+    pts = np.array([plan.com(t)[0] for t in ts])
+    slope = np.polyfit(pts[:, 0], pts[:, 2], 1)
+    resid = pts[:, 2] - np.polyval(slope, pts[:, 0])
+    assert np.max(np.abs(resid)) < 1e-9 and st.command.p is Mode.PIPM
+
+
+def test_pm_swing_crosses_the_gap_with_the_swing_apex_velocity(plan, treads) -> None:
+    st = next(s for s in plan.steps if s.command.p is Mode.PM)
+    gap = treads[st.command.from_tread + 1]
+    assert gap.crack and gap.length == pytest.approx(0.6)
+    xh, zh = plan.extras["handles"][st.command.k]
+    assert xh == pytest.approx(gap.x_center)
+    assert zh == pytest.approx(treads[st.command.from_tread].height + HANDLE_HEIGHT)
+    assert st.apex_velocity == pytest.approx(1.7, abs=1e-9)
+    # the landing foot is on the far side, the take-off foot on the near side
+    assert st.foothold[0] < gap.x_start and st.landing[0] > gap.x_end
+    assert treads[st.command.to_tread].x_start <= st.landing[0] <= treads[
+        st.command.to_tread].x_end
+    hands = [c for c in plan.contact_schedule if c.limb.endswith("hand")
+             and c.t0 == pytest.approx(st.grasp)]
+    assert len(hands) == 1 and hands[0].t1 == pytest.approx(st.release)
+    assert hands[0].position[0] == pytest.approx(xh) and hands[0].position[2] == zh
+    # no foot on the ground while the CoM is over the gap; the hand holds it up
+    for t in np.linspace(st.grasp, st.release, 300)[:-1]:  # contact on [grasp, release)
+        x = plan.com(t)[0][0]
+        flags = plan.sample(t).contacts
+        if gap.x_start + 1e-3 < x < gap.x_end - 1e-3:
+            assert not flags[0] and not flags[1] and (flags[2] or flags[3])
+        assert flags[2] or flags[3]
+    assert plan.com(st.release)[0][0] > gap.x_end
+
+
+def test_slm_comes_to_rest_waits_and_launches(plan, treads) -> None:
+    st = next(s for s in plan.steps if s.command.p is Mode.SLM)
+    k = st.command.k
+    ts = np.linspace(st.t_start, st.t_end, 2000)
+    speeds = np.array([plan.com(t)[1][0] for t in ts])
+    at_rest = ts[np.abs(speeds) < 1e-12]
+    human = treads[st.command.to_tread + 1].human_s
+    assert at_rest.size and at_rest[-1] - at_rest[0] >= human
+    assert np.all(speeds >= -1e-12)
+    assert speeds[0] > 0.3  # arrives moving
+    nxt = plan.steps[k + 1]
+    v_next = GRID.value(nxt.command.q)[0]
+    assert plan.com(st.t_end)[1][0] == pytest.approx(v_next, abs=1e-9)
+    assert plan.com(st.t_end)[0][0] == pytest.approx(nxt.foothold[0], abs=1e-9)
+    # waiting for the human: both feet down on the same tread, the stop's step apart
+    for t in np.linspace(at_rest[-1] - human, at_rest[-1], 10):
+        r = plan.sample(t)
+        assert r.contacts[:2] == (True, True)
+        assert r.foot_pos[0][2] == pytest.approx(r.foot_pos[1][2])
+        assert abs(r.foot_pos[0][0] - r.foot_pos[1][0]) == pytest.approx(st.step_length)
+
+
+def test_mmcm_contact_forces_lie_inside_their_cones(plan) -> None:
+    mmcm = [s for s in plan.steps if s.command.p is Mode.MMCM]
+    assert {s.command.s for s in mmcm} == {SysAction.LH_AH, SysAction.LH_AF}
+    mu = 0.8 / math.sqrt(2.0)
+    for st in mmcm:
+        rows = plan.extras["mmcm_forces"][st.command.k]
+        assert len(rows) == 5
+        for t, hand, f in rows:
+            com, _, acc = plan.com(t)
+            assert f.margin > 1.0
+            total = f.foot + f.hand
+            assert total[0] == pytest.approx(60.0 * acc[0], abs=1e-6)
+            assert total[2] == pytest.approx(60.0 * (9.81 + acc[2]), abs=1e-6)
+            for fc in (f.foot, f.hand):
+                assert abs(fc[0]) < mu * fc[2] and abs(fc[1]) < mu * fc[2]
+            assert plan.sample(t).contacts[2 + hand]
+        # constant vertical CoM acceleration over the step
+        z_acc = [plan.com(t)[2][2] for t in np.linspace(st.t_start, st.t_end, 9)[1:-1]]
+        assert np.ptp(z_acc) < 1e-9
+
+
+def _energy(p) -> float:
+    return 0.5 * p.w**2 * (p.B**2 - p.A**2)
+
+
+def test_lateral_and_sagittal_switch_times_agree(plan) -> None:
+    ys = plan.y_pieces
+    switches = plan.extras["lateral_switches"]
+    assert len(switches) >= 8
+    for _, t_sw, y_f, t_turn_planned in switches:
+        old = next(p for p in ys if p.t1 == pytest.approx(t_sw))  # PIPM, MMCM or PM law
+        new = next(p for p in ys if p.t0 == pytest.approx(t_sw) and p.kind == HYP)
+        assert new.c == pytest.approx(y_f)
+
+        def g(t, old=old, new=new):  # old curve meets the new curve (Definition 1 in y)
+            y, yd, _ = eval_piece(old, t)
+            return yd * yd - (2 * _energy(new) + new.w**2 * (y - new.c) ** 2)
+
+        t_lat = brentq(g, t_sw - 0.2, t_sw + 0.05, xtol=1e-12)
+        assert abs(t_lat - t_sw) < 1e-3
+        # the lateral CoM turns when planned, within the middle half of the single support
+        end = next(s for s in plan.steps if s.t_start == pytest.approx(t_sw))
+        if end.command.p is not Mode.PM:
+            t_turn = brentq(lambda t, new=new: eval_piece(new, t)[1], new.t0, new.t1)
+            assert t_turn == pytest.approx(t_turn_planned, abs=1e-9)
+            assert abs(t_turn - 0.5 * (t_sw + end.t_end)) <= 0.125 * (end.t_end - t_sw) + 1e-9
+
+
+def _boundaries(plan) -> list[float]:
+    ts = {s.t0 for s in plan.segments} | {p.t0 for p in plan.y_pieces}
+    return sorted(t for t in ts if 1e-6 < t < plan.t_end - 1e-6)
+
+
+def test_plan_is_continuous_in_com_position_and_velocity_at_every_switch(plan) -> None:
+    bounds = _boundaries(plan)
+    assert len(bounds) > 20
+    for t in bounds:
+        a, b = plan.sample(t - 1e-9), plan.sample(t + 1e-9)
+        assert np.max(np.abs(a.com_pos - b.com_pos)) < 1e-6, t
+        assert np.max(np.abs(a.com_vel - b.com_vel)) < 1e-5, t
+        assert np.max(np.abs(a.foot_pos - b.foot_pos)) < 1e-6, t
+
+
+def test_stance_feet_stay_put_and_swings_clear_the_treads(plan, treads) -> None:
+    for c in _foot_contacts(plan):
+        i = ("left_foot", "right_foot").index(c.limb)
+        for j, t in enumerate(np.linspace(c.t0, c.t1, 7)):
+            r = plan.sample(t)
+            assert r.foot_pos[i] == pytest.approx(c.position, abs=1e-9)
+            assert r.contacts[i] or j == 6  # contact on [t0, t1)
+        assert not any(tr.crack and tr.x_start <= c.position[0] <= tr.x_end for tr in treads)
+    half = 0.11
+    for t in np.linspace(0.0, plan.t_end, 6000):
+        r = plan.sample(t)
+        for i in (0, 1):
+            if r.contacts[i]:
+                continue
+            x, _, z = r.foot_pos[i]
+            below = [tr.height for tr in treads if not tr.crack
+                     and tr.x_start < x + half and tr.x_end > x - half]
+            assert z >= max(below, default=-1.0) - 1e-9, (t, i, x, z)
+
+
+def test_sampled_references_and_intervals(plan) -> None:
+    iv = plan.step_intervals
+    assert iv.shape == (len(plan.steps), 2) and iv[0, 0] == 0.0
+    assert np.all(iv[1:, 0] == iv[:-1, 1]) and np.all(iv[:, 1] > iv[:, 0])
+    r0 = plan.initial_state
+    assert r0.com_vel == pytest.approx([0, 0, 0]) and r0.contacts == (True, True, False, False)
+    assert r0.com_pos[2] == pytest.approx(0.88)
+    for st in plan.steps:
+        r = plan.sample(0.5 * (st.t_start + st.t_end))
+        assert r.k == st.command.k and r.mode is st.command.p
+        assert r.foot_pos.shape == (2, 3) and r.hand_pos.shape == (2, 3)
+    end = plan.sample(plan.t_end)
+    assert end.k == len(plan.steps) and end.mode is Mode.SLM
+    assert end.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+    assert end.contacts[:2] == (True, True)
+
+
+def test_lateral_sway_stays_bounded(plan) -> None:
+    ys = np.array([plan.com(t)[0][1] for t in np.linspace(0, plan.t_end, 3000)])
+    feet = np.array([s.foothold[1] for s in plan.steps])
+    assert np.max(np.abs(ys)) < 0.2 and np.max(np.abs(feet)) < 0.3
+    assert np.all(np.abs(np.diff(feet)) > 0.1)  # the feet never cross or touch laterally
+
+
+def test_flat_walk_is_periodic() -> None:
+    treads, commands = flat(8)
+    p = plan_steps(commands, treads, GRID)
+    ys = [s.foothold[1] for s in p.steps[1:-1]]
+    assert np.allclose(np.abs(ys), 0.1, atol=2e-3)
+    assert np.allclose(np.diff([s.t_end - s.t_start for s in p.steps[1:-1]]), 0, atol=1e-9)
+
+
+def test_bad_commands_raise_one_clear_error(treads) -> None:
+    with pytest.raises(PlanError, match=r"step 0 \(e=hu, q=q0_1, s=lh_an, p=PIPM\): s=lh_an "
+                                        r"is not allowed for e=hu"):
+        StepCommand(0, E.HU, Keyframe(0, 1), SysAction.LH_AN, Mode.PIPM, 0, 1)
+    with pytest.raises(PlanError, match="a ha step spans 0 tread"):
+        cmd(0, E.HA, STOP, 0, 1)
+    tr = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, True, None),
+                      (0.0, 0.6, False, None)])
+    with pytest.raises(PlanError, match="step 0 lands on cracked tread 1"):
+        plan_steps([cmd(0, E.MU, Keyframe(1, 1), 0, 1)], tr, GRID)
+    with pytest.raises(PlanError, match="step 1 starts on tread 2, step 0 ended on 1"):
+        plan_steps([cmd(0, E.MU, Keyframe(1, 1), 0, 1), cmd(1, E.MU, Keyframe(1, 1), 2, 3)],
+                   make_treads([(0.0, 0.6, False, None)] * 4), GRID)
+
+
+def test_paper_fig6_scenario_plans_inside_every_cell() -> None:
+    from wbl_mujoco.phase_space import commands_from_steps
+    from wbl_mujoco.world.parse import load_scenario
+    from wbl_mujoco.world.steps import intended_steps
+
+    root = Path(__file__).resolve().parents[1]
+    sc = load_scenario(root / "scenarios" / "paper_fig6.toml")
+    p = plan_steps(commands_from_steps(intended_steps(sc, GRID)), sc.treads, GRID)
+    modes = {s.command.p for s in p.steps}
+    assert modes == {Mode.PIPM, Mode.PM, Mode.SLM, Mode.MMCM}
+    for st in p.steps:
+        assert GRID.cell(st.command.q).contains(st.apex_velocity, st.step_length)
+
+
+@pytest.mark.parametrize("seed", [3, 11, 29])
+def test_random_scenarios_plan_inside_every_cell_with_bounded_sway(seed: int) -> None:
+    from wbl_mujoco.phase_space import commands_from_steps
+    from wbl_mujoco.world.parse import parse_scenario
+    from wbl_mujoco.world.steps import intended_steps
+
+    sc = parse_scenario(f'name = "r"\nseed = {seed}\n[random]\ntreads = 50\np_huge = 0.25\n'
+                        "p_crack = 0.08\np_human = 0.08\n")
+    p = plan_steps(commands_from_steps(intended_steps(sc, GRID)), sc.treads, GRID)
+    for st in p.steps:
+        assert GRID.cell(st.command.q).contains(st.apex_velocity, st.step_length)
+    feet = np.array([s.foothold[1] for s in p.steps])
+    assert np.max(np.abs(feet)) < 0.3 and np.min(np.abs(np.diff(feet))) > 0.1
+    for c in _foot_contacts(p):
+        tr = next(t for t in sc.treads if t.x_start <= c.position[0] <= t.x_end)
+        assert not tr.crack and c.position[2] == pytest.approx(tr.height)
+        assert tr.x_start + 0.11 - 1e-9 <= c.position[0] <= tr.x_end - 0.11 + 1e-9

@@ -1,0 +1,96 @@
+"""Sagittal footholds of a step sequence, chosen together by a small linear program.
+
+Variables x_0..x_K [m]: x_k is the stance foothold of step k, x_K the last landing. Each foot
+stays on its tread (the sole ``foothold_margin`` inside its edges; a stop's closing foot may
+use the whole tread), and each step's length x_{k+1} - x_k lies inside the keyframe cell
+T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds); a swing step has no length bound
+(its keyframe length is the flight over the gap). Among those, the program minimises the
+weighted L1 distance to the preferred values: the keyframe step length, then the tread centre,
+a stop's ``stop_step``, and ``pm_landing_distance`` before and beyond a ceiling handle.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.optimize import linprog
+
+from wbl_mujoco.phase_space.commands import StepCommand
+from wbl_mujoco.phase_space.errors import PlanError
+from wbl_mujoco.phase_space.keyframes import KeyframeGrid
+from wbl_mujoco.phase_space.params import PlannerParams
+from wbl_mujoco.spec.vocabulary import Mode
+from wbl_mujoco.world.scenario import Tread
+
+
+def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
+                   grid: KeyframeGrid, p: PlannerParams) -> list[float]:
+    """x_0..x_K [m] (see the module docstring). Raises PlanError when no footholds exist.
+
+    The step lengths are kept 1 cm inside their cells when that is feasible, 2 mm otherwise.
+    """
+    try:
+        return _solve(commands, treads, grid, p, 0.01)
+    except PlanError:
+        return _solve(commands, treads, grid, p, 0.002)
+
+
+def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
+           p: PlannerParams, inset: float) -> list[float]:
+    K = len(commands)
+    n = K + 1
+    bounds: list[tuple[float, float]] = []
+    c0 = treads[commands[0].from_tread]
+    m = p.foot_half_length + p.foothold_margin
+    # room behind the first stance foot for the other foot at the start (>= 0.15 m)
+    bounds.append((c0.x_start + m + min(p.initial_rear_gap, 0.15), c0.x_end - m))
+    rows, lo, hi = [], [], []
+    terms: list[tuple[dict[int, float], float, float]] = [
+        ({0: 1.0}, c0.x_center + p.initial_stance_offset, 1.0)]
+    for c in commands:
+        k = c.k
+        to = treads[c.to_tread]
+        margin = 0.0 if c.p is Mode.SLM else p.foothold_margin
+        mm = p.foot_half_length + margin
+        bounds.append((to.x_start + mm, to.x_end - mm))
+        if c.p is Mode.PM:
+            xh = treads[c.from_tread + 1].x_center
+            terms += [({k: 1.0}, xh - p.pm_landing_distance, 4.0),
+                      ({k + 1: 1.0}, xh + p.pm_landing_distance, 4.0)]
+            continue
+        cell = grid.cell(c.q)
+        rows.append((k, k + 1))
+        lo.append(cell.l_lo + inset)
+        hi.append(cell.l_hi - inset)
+        if c.p is Mode.SLM:
+            terms.append(({k + 1: 1.0, k: -1.0}, p.stop_step, 2.0))
+        else:  # the keyframe's step length first, the tread centre second
+            terms += [({k + 1: 1.0, k: -1.0}, grid.value(c.q)[1], 3.0),
+                      ({k + 1: 1.0}, to.x_center, 0.5)]
+    nt = len(terms)
+    # variables: x (n), e (nt) >= |a.x - t|
+    a_ub, b_ub = [], []
+    for j, (coef, target, _) in enumerate(terms):
+        for sgn in (1.0, -1.0):
+            row = np.zeros(n + nt)
+            for i, v in coef.items():
+                row[i] = sgn * v
+            row[n + j] = -1.0
+            a_ub.append(row)
+            b_ub.append(sgn * target)
+    for (i, j), l_lo, l_hi in zip(rows, lo, hi, strict=True):
+        row = np.zeros(n + nt)
+        row[j], row[i] = 1.0, -1.0
+        a_ub += [row, -row]
+        b_ub += [l_hi, -l_lo]
+    cost = np.r_[np.zeros(n), [w for _, _, w in terms]]
+    res = linprog(cost, A_ub=np.array(a_ub), b_ub=np.array(b_ub),
+                  bounds=bounds + [(0.0, None)] * nt, method="highs")
+    if res.status != 0:
+        bad = [b for b in bounds if b[0] > b[1]]
+        why = "a tread is shorter than a foot" if bad else (
+            "no footholds keep every sole on its tread and every step length in its keyframe "
+            "cell (e.g. two stops in a row on short treads)")
+        raise PlanError(f"footholds: {why}")
+    return [float(x) for x in res.x[:n]]

@@ -1,0 +1,44 @@
+"""Hand targets (world frame [m]): free hands ride with the CoM at a fixed offset; a contact
+(ceiling handle for PM, side rail for MMCM) is reached by a minimum-jerk move that ends at the
+contact time, held fixed while in contact, and left by a move back to the free offset."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from wbl_mujoco.phase_space.plan import ContactInterval, Timeline
+
+HAND_OFFSET = ((0.0, 0.25, -0.15), (0.0, -0.25, -0.15))  # free hand - CoM [m], (left, right)
+
+
+def hand_timelines(events: Sequence[tuple[int, float, float, tuple[float, float, float],
+                                          float]], t_end: float
+                   ) -> tuple[list[Timeline], list[ContactInterval]]:
+    """Timelines of (left, right) hand for contact events (hand, t_contact, t_release, point,
+    reach duration), and their contact intervals."""
+    pieces: dict[int, list[tuple]] = {0: [], 1: []}
+    contacts: list[ContactInterval] = []
+    cursor = [0.0, 0.0]
+    ordered = sorted(events, key=lambda e: e[1])
+    for h, t_c, t_r, pt, reach in ordered:
+        prev = pieces[h][-1] if pieces[h] else None
+        if prev is not None and prev[0] == "fix":  # straight from the last contact
+            pieces[h].append(("move", cursor[h], t_c, ("fix", prev[3]), ("fix", pt)))
+        else:
+            t_start = max(cursor[h], t_c - reach)
+            if t_start > cursor[h]:
+                pieces[h].append(("free", cursor[h], t_start, HAND_OFFSET[h]))
+            if t_c > t_start:
+                pieces[h].append(("move", t_start, t_c, ("free", HAND_OFFSET[h]), ("fix", pt)))
+        pieces[h].append(("fix", t_c, t_r, pt, True))
+        contacts.append(ContactInterval(("left_hand", "right_hand")[h], t_c, t_r, pt))
+        nxt = [e for e in ordered if e[0] == h and e[1] > t_c]
+        back = 0.5 * reach if nxt else reach
+        if not nxt or nxt[0][1] - t_r > back + nxt[0][4]:
+            pieces[h].append(("move", t_r, t_r + back, ("fix", pt), ("free", HAND_OFFSET[h])))
+            cursor[h] = t_r + back
+        else:
+            cursor[h] = t_r
+    for h in (0, 1):
+        pieces[h].append(("free", cursor[h], max(t_end, cursor[h]) + 1.0, HAND_OFFSET[h]))
+    return [Timeline(pieces[0]), Timeline(pieces[1])], contacts

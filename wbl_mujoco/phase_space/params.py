@@ -1,0 +1,77 @@
+"""Numbers of the phase-space planner (DESIGN.md section 3), one frozen value object."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from wbl_mujoco.phase_space import geometry as geo
+
+
+@dataclass(frozen=True)
+class PlannerParams:
+    """Planner parameters; lengths [m], times [s], accelerations [m/s^2].
+
+    Attributes:
+        com_height: nominal CoM height above the stance foot at the apex (z_apex).
+        hip_width: lateral distance between the feet.
+        turn_offset: lateral turn distance c inside the stance foot (None: from the nominal
+            keyframe so the feet land at +/- hip_width / 2 on a periodic walk).
+        double_support_s: the trailing foot lifts this long after a contact switch.
+        swing_clearance: the swing sole passes this far above the highest tread it crosses.
+        stop_decel: SLM deceleration to rest.
+        slm_rest_offset: SLM rest position relative to the stance foot (x).
+        stop_step: where the free foot closes in a stop, ahead of the stance foot (x).
+        close_s: duration of the closing swing of the free foot while at rest.
+        settle_s: pause at rest before and after a closing swing.
+        human_margin_s: wait beyond the human's announced time.
+        initial_hold_s: standing still at t = 0 before the launch.
+        initial_stance_offset: first stance foot ahead of the start tread's centre.
+        initial_rear_gap: the other foot this far behind it at t = 0 (kept on the tread).
+        pm_landing_distance: landing foothold of a swing step this far beyond the handle.
+        launch_fraction: the CoM starts the launch at this fraction of the foot gap.
+        end_hold_s: standing still at the end.
+        blend_halfwidth: half width in x of the parabolic blends of the CoM height path.
+        reach_s: duration of a hand reach to (and back from) a rail contact.
+        grasp_reach_s: duration of the reach up to the ceiling handle.
+        mass: robot mass [kg] (MMCM forces). mu: friction coefficient of feet and hands.
+        handle_height, rail_y, rail_height, foot_half_length: see :mod:`geometry`.
+        foothold_margin: extra distance of a sole from a tread edge.
+        g: gravity.
+    """
+
+    com_height: float = 0.88
+    hip_width: float = 0.20
+    turn_offset: float | None = None
+    double_support_s: float = 0.05
+    swing_clearance: float = 0.08
+    stop_decel: float = 1.0
+    slm_rest_offset: float = -0.05
+    stop_step: float = 0.15
+    close_s: float = 0.6
+    settle_s: float = 0.15
+    human_margin_s: float = 0.5
+    initial_hold_s: float = 0.3
+    initial_stance_offset: float = 0.0
+    initial_rear_gap: float = 0.25
+    pm_landing_distance: float = 0.6
+    launch_fraction: float = 0.7
+    end_hold_s: float = 0.5
+    blend_halfwidth: float = 0.04
+    reach_s: float = 0.4
+    grasp_reach_s: float = 0.8
+    mass: float = 60.0
+    mu: float = 0.8
+    handle_height: float = geo.HANDLE_HEIGHT
+    rail_y: float = geo.RAIL_Y
+    rail_height: float = geo.RAIL_HEIGHT
+    foot_half_length: float = geo.FOOT_HALF_LENGTH
+    foothold_margin: float = 0.02
+    g: float = geo.GRAVITY
+
+    def __post_init__(self) -> None:
+        for name in ("com_height", "hip_width", "stop_decel", "close_s", "mass", "mu", "g",
+                     "handle_height", "blend_halfwidth", "reach_s", "launch_fraction"):
+            if not getattr(self, name) > 0.0:
+                raise ValueError(f"PlannerParams.{name} must be > 0, got {getattr(self, name)}")
+        if self.handle_height <= self.com_height:
+            raise ValueError("PlannerParams.handle_height must exceed com_height")

@@ -1,0 +1,172 @@
+"""Plan a whole scenario: step commands + treads -> a :class:`~.plan.Plan`.
+
+1. Footholds (:mod:`.footholds`): step k's stance foot stands on ``from_tread`` at x_k; its
+   swing foot lands at x_{k+1} on ``to_tread`` (the same tread for a stop, the tread after the
+   gap for a swing), every step length inside its keyframe cell, every sole on its tread.
+2. Sagittal x(t) (:mod:`.sagittal`) and the CoM height (:mod:`.path`): the CoM surface of each
+   step is the line through the heights of the foothold chain (x_j, z_j + com_height) at its
+   switch positions; omega_k = sqrt(g / z_apex) follows from that line, so the two are solved
+   by a fixed-point iteration (a few passes). MMCM steps replace the line by a constant
+   vertical acceleration a_z in time, C1 with the lines before and after.
+3. Lateral y(t), feet, hands and the contact schedule (:mod:`.limbs`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from wbl_mujoco.phase_space.commands import StepCommand
+from wbl_mujoco.phase_space.errors import PlanError
+from wbl_mujoco.phase_space.footholds import plan_footholds
+from wbl_mujoco.phase_space.keyframes import KeyframeGrid
+from wbl_mujoco.phase_space.limbs import build_limbs
+from wbl_mujoco.phase_space.mode import POLY, Piece
+from wbl_mujoco.phase_space.params import PlannerParams
+from wbl_mujoco.phase_space.path import HeightPath
+from wbl_mujoco.phase_space.pipm import hyperbolic_time_to
+from wbl_mujoco.phase_space.plan import PATH, Plan
+from wbl_mujoco.phase_space.sagittal import Layout, Sagittal, build_sagittal
+from wbl_mujoco.spec.vocabulary import EnvAction, Mode
+from wbl_mujoco.world.scenario import Tread
+
+
+def safe_x(tread: Tread, x: float, p: PlannerParams) -> float:
+    """x [m] clamped so that the sole stays ``foothold_margin`` inside the tread."""
+    lo = tread.x_start + p.foot_half_length + p.foothold_margin
+    hi = tread.x_end - p.foot_half_length - p.foothold_margin
+    return tread.x_center if lo > hi else min(max(x, lo), hi)
+
+
+def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
+    if not commands:
+        raise PlanError("no steps to plan")
+    for i, c in enumerate(commands):
+        if c.k != i:
+            raise PlanError(f"step commands must be numbered 0..K-1; position {i} has k={c.k}")
+        if not (0 <= c.from_tread < len(treads) and 0 <= c.to_tread < len(treads)):
+            raise PlanError(f"step {i}: tread {c.from_tread} -> {c.to_tread} out of range")
+        if i > 0 and c.from_tread != commands[i - 1].to_tread:
+            raise PlanError(f"step {i} starts on tread {c.from_tread}, step {i - 1} ended on "
+                            f"{commands[i - 1].to_tread}")
+        if treads[c.to_tread].crack:
+            raise PlanError(f"step {i} lands on cracked tread {c.to_tread}")
+        if c.e is EnvAction.SC and not treads[c.from_tread + 1].crack:
+            raise PlanError(f"step {i} swings over tread {c.from_tread + 1}, which is no gap")
+
+
+def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
+            p: PlannerParams) -> tuple[Layout, list[float], dict[int, tuple[float, float]],
+                                       tuple[float, float]]:
+    c0 = commands[0].from_tread
+    X = plan_footholds(commands, treads, grid, p)
+    x0 = X[0]
+    Zt = [treads[c0].height] + [treads[c.to_tread].height for c in commands]
+    v, l = [], []
+    handles: dict[int, tuple[float, float]] = {}
+    hold: dict[int, float] = {}
+    for c in commands:
+        vk, lk = grid.value(c.q)
+        v.append(vk)
+        l.append(lk)
+        if c.p is Mode.PM:
+            gap = treads[c.from_tread + 1]
+            handles[c.k] = (gap.x_center, treads[c.from_tread].height + p.handle_height)
+        elif c.p is Mode.SLM:
+            nxt = treads[c.to_tread + 1] if c.to_tread + 1 < len(treads) else None
+            wait = (nxt.human_s or 0.0) if nxt is not None else 0.0
+            hold[c.k] = 2 * p.settle_s + p.close_s + wait + p.human_margin_s
+    rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
+    x_rest0 = x0 - p.launch_fraction * (x0 - rear)
+    lay = Layout([c.p for c in commands], X, v, l, {k: h[0] for k, h in handles.items()},
+                 hold, x_rest0, *map(float, grid.value(grid.nominal)))
+    return lay, Zt, handles, (rear, x0)
+
+
+def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
+            ) -> tuple[HeightPath, list[Piece], dict[int, tuple[float, float, float]]]:
+    """The CoM height path, the z pieces in time and per MMCM step (z_in, zd_in, a_z)."""
+    xs: list[float] = []
+    for x, _ in sag.knots:
+        if not xs or x > xs[-1] + 1e-6:
+            xs.append(x)
+    chain = np.asarray(Zt) + p.com_height
+    zs = list(np.interp(xs, lay.X, chain))
+    ws = [p.blend_halfwidth] * len(xs)
+    vert: dict[int, tuple[float, float, float]] = {}
+    last_exit: tuple[int, float] | None = None  # (step, zd at exit) of the previous MMCM
+    for k in sorted(sag.mmcm):
+        x_in, xd_in, x_out, xd_out = sag.mmcm[k]
+        ia = int(np.argmin(np.abs(np.asarray(xs) - x_in)))
+        ib = int(np.argmin(np.abs(np.asarray(xs) - x_out)))
+        T = sag.times[k].t_out - sag.times[k].t_curve
+        if last_exit is not None and last_exit[0] == k - 1:
+            zd_a = last_exit[1]
+        else:
+            zd_a = (zs[ia] - zs[ia - 1]) / (xs[ia] - xs[ia - 1]) * xd_in if ia > 0 else 0.0
+        # constant a_z, C1 at entry; exit height Z_b chosen so that the exit vertical velocity
+        # continues along the line to the next knot (x_n, z_n):
+        #   Z_b - T^2/2 a_z = Z_a + zd_a T,   T a_z + r Z_b = r z_n - zd_a,  r = xd_out/(x_n - x_b)
+        r = xd_out / (xs[ib + 1] - xs[ib])
+        det = -0.5 * T * T * r - T
+        rhs1, rhs2 = zs[ia] + zd_a * T, r * zs[ib + 1] - zd_a
+        a_z = (rhs1 * r - rhs2) / det
+        zs[ib] = rhs1 + 0.5 * T * T * a_z
+        zd_b = zd_a + a_z * T
+        vert[k] = (zs[ia], zd_a, a_z)
+        ws[ia] = ws[ib] = 0.0
+        last_exit = (k, zd_b)
+    path = HeightPath(xs, zs, ws)
+    zp: list[Piece] = []
+    for seg in sag.segments:
+        if seg.model is Mode.MMCM:
+            z0, zd0, a_z = vert[seg.k]
+            zp.append(Piece(seg.t0, seg.t1, POLY, z0, zd0, 0.5 * a_z, 0.0))
+        elif not zp or zp[-1].kind != PATH:
+            zp.append(Piece(seg.t0, seg.t1, PATH, 0.0, 0.0, 0.0, 0.0))
+    return path, zp, vert
+
+
+def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
+               grid: KeyframeGrid | None = None, params: PlannerParams | None = None) -> Plan:
+    """Plan the steps ``commands`` over ``treads`` (see the module docstring)."""
+    grid = grid or KeyframeGrid()
+    p = params or PlannerParams()
+    _check(commands, treads)
+    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p)
+    K = len(commands)
+    w0 = math.sqrt(p.g / p.com_height)
+    omega = [w0] * K
+    omega_pm = {k: math.sqrt(p.g / (zh - Zt[k] - p.com_height)) for k, (_, zh) in handles.items()}
+    for _ in range(20):
+        sag = build_sagittal(lay, p, omega, omega_pm, w0)
+        path, zp, vert = _height(sag, lay, Zt, p)
+        new = list(omega)
+        new_pm = dict(omega_pm)
+        for k in range(K):
+            if lay.modes[k] is Mode.SLM:
+                continue
+            z_apex = path.eval(lay.X[k])[0] - Zt[k]
+            if lay.modes[k] is Mode.MMCM:
+                x_in, xd_in = sag.mmcm[k][0], sag.mmcm[k][1]
+                tau = hyperbolic_time_to(x_in, xd_in, lay.X[k], omega[k], lay.X[k])
+                z0, zd0, a_z = vert[k]
+                z_apex = z0 + zd0 * tau + 0.5 * a_z * tau * tau - Zt[k]
+                new[k] = math.sqrt((p.g + a_z) / z_apex)
+            else:
+                new[k] = math.sqrt(p.g / z_apex)
+            if lay.modes[k] is Mode.PM:
+                new_pm[k] = math.sqrt(p.g / (handles[k][1] - path.eval(handles[k][0])[0]))
+        change = max([abs(a - b) for a, b in zip(new, omega, strict=True)]
+                     + [abs(new_pm[k] - omega_pm[k]) for k in omega_pm])
+        omega, omega_pm = new, new_pm
+        if change < 1e-9:
+            break
+    else:
+        raise PlanError("CoM surface and omegas did not converge")
+    sag = build_sagittal(lay, p, omega, omega_pm, w0)
+    path, zp, vert = _height(sag, lay, Zt, p)
+    return build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, vert,
+                       omega, omega_pm)
