@@ -39,11 +39,11 @@ def camera_for(scene: object) -> object:
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     span = max(x1 - x0, 4.0)
     # between treads and handles; a little towards the start, which perspective makes larger
-    cam.lookat[:] = [(x0 + x1) / 2.0 - 0.04 * span, 0.0, z_mean + 0.9]
+    cam.lookat[:] = [(x0 + x1) / 2.0 - 0.07 * span, 0.0, z_mean + 0.9]
     cam.azimuth = 58.0
     cam.elevation = -24.0
     # half the span across the horizontal half field of view (16:9), plus a margin
-    cam.distance = 0.5 * span / np.tan(np.radians(FOVY) / 2.0) / (16.0 / 9.0) * 1.1 + 1.5
+    cam.distance = 0.5 * span / np.tan(np.radians(FOVY) / 2.0) / (16.0 / 9.0) * 1.2 + 1.5
     return cam
 
 
