@@ -42,21 +42,21 @@ def attractor(game: Game, target: Any) -> Any:
         y = y_new
 
 
-def trap(game: Game, safe: Any) -> Any:
-    """nu X. safe & cpre(X): states from which the system can stay in safe forever."""
+def _greatest(game: Game, safe: Any, pre: Any) -> Any:
+    """nu X. safe & pre(game, X), iterated down from all states."""
     x = game.states
     while True:
-        x_new = safe & cpre(game, x)
+        x_new = safe & pre(game, x)
         if x_new == x:
             return x
         x = x_new
+
+
+def trap(game: Game, safe: Any) -> Any:
+    """nu X. safe & cpre(X): states from which the system can stay in safe forever."""
+    return _greatest(game, safe, cpre)
 
 
 def trap_env(game: Game, safe: Any) -> Any:
     """nu X. safe & cpre_env(X): states from which the environment can keep the play in safe."""
-    x = game.states
-    while True:
-        x_new = safe & cpre_env(game, x)
-        if x_new == x:
-            return x
-        x = x_new
+    return _greatest(game, safe, cpre_env)
