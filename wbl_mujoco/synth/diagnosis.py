@@ -17,7 +17,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from wbl_mujoco.spec.variables import Value
-from wbl_mujoco.synth.fixpoint import cpre_env, trap_env
+from wbl_mujoco.synth.fixpoint import attractor_env, trap_env
 from wbl_mujoco.synth.gr1 import Solution
 
 
@@ -68,12 +68,7 @@ def diagnose(sol: Solution, limit: int = 3) -> str:
     dead_moves = game.rho_e & ~can_move & game.states
     dead = bdd.exist(enc.env_next, dead_moves)
     if dead != bdd.false:
-        attr = dead
-        while True:
-            new = attr | cpre_env(game, attr)
-            if new == attr:
-                break
-            attr = new
+        attr = attractor_env(game, dead)
         for b in itertools.islice(bdd.pick_iter(dead_moves & legal, care_vars=set(enc.all_bits)
                                                 | set(enc.env_next)), 1):
             cur = enc.decode(b, all_names)

@@ -5,8 +5,8 @@ after seeing the environment's move)::
 
     cpre(Z)     = forall x'. rho_e -> exists y'. rho_s & Z'        (system forces Z)
     cpre_env(Z) = exists x'. rho_e & forall y'. rho_s -> Z'         (environment forces Z)
-    attractor(T) = mu Y. T | cpre(Y)
-    trap(S)      = nu X. S & cpre(X)
+    attractor(T) = mu Y. T | cpre(Y)           attractor_env: with cpre_env
+    trap(S)      = nu X. S & cpre(X)           trap_env: with cpre_env
 """
 
 from __future__ import annotations
@@ -37,6 +37,16 @@ def attractor(game: Game, target: Any) -> Any:
     y = game.bdd.false
     while True:
         y_new = (target | cpre(game, y)) & game.states
+        if y_new == y:
+            return y
+        y = y_new
+
+
+def attractor_env(game: Game, target: Any) -> Any:
+    """mu Y. target | cpre_env(Y): states from which the environment can force a visit."""
+    y = game.bdd.false
+    while True:
+        y_new = (target | cpre_env(game, y)) & game.states
         if y_new == y:
             return y
         y = y_new
