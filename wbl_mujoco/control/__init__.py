@@ -18,11 +18,12 @@ Public API:
 """
 
 from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
-from wbl_mujoco.control.controller import ControlInfo, WholeBodyController, sole_corners
+from wbl_mujoco.control.controller import ControlInfo, WholeBodyController
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.control.plan_adapter import phase_from_reference
+from wbl_mujoco.control.qp_result import QPResult
 from wbl_mujoco.control.references import (
     DOUBLE_SUPPORT,
     LEFT_SUPPORT,
@@ -34,6 +35,7 @@ from wbl_mujoco.control.references import (
     SupportSet,
     TaskReferences,
 )
+from wbl_mujoco.control.sole_corners import sole_corners
 from wbl_mujoco.control.step_plan import SingleStep
 from wbl_mujoco.control.trial import (
     Push,
@@ -43,7 +45,7 @@ from wbl_mujoco.control.trial import (
     stand_plan,
     sway_plan,
 )
-from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
+from wbl_mujoco.control.wbqp import WholeBodyQP
 
 __all__ = [
     "DOUBLE_SUPPORT",

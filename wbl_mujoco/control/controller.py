@@ -1,0 +1,283 @@
+r"""The whole-body controller: MuJoCo state -> (IK reference, QP) -> joint torques in data.ctrl.
+
+Per control tick (the physics rate, 1 kHz):
+
+1. sense the robot's Pinocchio state (q, ν) from ``MjData`` through
+   :class:`~wbl_mujoco.robot.state.StateMap` (the one conversion);
+2. every ``gains.ik_period`` ticks, step the mink reference layer
+   (:class:`~wbl_mujoco.control.ik.ReferenceIK`) toward the current :class:`TaskReferences`;
+3. evaluate the dynamics once (:class:`~wbl_mujoco.control.kinematics.RobotKinematics`), set
+   the task targets, solve the :class:`~wbl_mujoco.control.wbqp.WholeBodyQP` of the current
+   :class:`SupportSet` (one per contact set, built on first use and kept);
+4. write the torques with :meth:`RobotIndex.write_ctrl` (clipped to ctrlrange).
+
+A caller sets the contact set per phase with :meth:`WholeBodyController.set_support` and the
+references per tick with :meth:`WholeBodyController.set_references`, then calls
+:meth:`WholeBodyController.step` before each ``mj_step``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
+from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
+from wbl_mujoco.control.kinematics import RobotKinematics
+from wbl_mujoco.control.references import (
+    DOUBLE_SUPPORT,
+    CoMReference,
+    FrameReference,
+    JointReference,
+    SupportSet,
+    TaskReferences,
+)
+from wbl_mujoco.control.sole_corners import sole_corners
+from wbl_mujoco.control.tasks import AngularMomentumTask, ComTask, FrameTask, PostureTask, Task
+from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
+from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.robot.model import SIDES
+from wbl_mujoco.robot.pinocchio_model import PinocchioRobot, build_pinocchio_model
+from wbl_mujoco.robot.robot_index import RobotIndex
+from wbl_mujoco.robot.state import StateMap
+
+
+@dataclass(frozen=True, eq=False)
+class ControlInfo:
+    """What one control tick did.
+
+    Attributes:
+        qp: the QP result (torques before clipping, status, timings).
+        tau: (22,) torques written to data.ctrl (clipped) [N m].
+        com: (3,) measured CoM [m]; com_ref: (3,) its reference [m].
+        ik_s: IK time this tick [s] (0 when the IK did not run).
+        total_s: controller time this tick [s].
+    """
+
+    qp: QPResult
+    tau: np.ndarray
+    com: np.ndarray
+    com_ref: np.ndarray
+    ik_s: float
+    total_s: float
+
+
+class WholeBodyController:
+    """Closed-loop whole-body controller of the humanoid in a MuJoCo scene.
+
+    Args:
+        model: the scene MjModel (the robot attached under ``prefix``).
+        prefix: robot name prefix in the scene.
+        gains: weights and gains.
+        robot: a prebuilt Pinocchio model (built from ``humanoid.xml`` when None).
+        ik_solver: qpsolvers solver of the mink layer.
+        obstacles: static scene boxes (stair treads) the IK keeps the hands and forearms clear of.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        prefix: str = "robot/",
+        gains: ControllerGains | None = None,
+        robot: PinocchioRobot | None = None,
+        ik_solver: str = "daqp",
+        obstacles: Sequence[BoxObstacle] = (),
+    ) -> None:
+        self.gains = g = gains or ControllerGains()
+        self.index = RobotIndex.from_model(model, prefix)
+        self.timestep = float(model.opt.timestep)
+        self.state_map = StateMap.from_index(self.index)
+        self.robot = robot or build_pinocchio_model()
+        self.kin = RobotKinematics(self.robot.model)
+        self.ik = ReferenceIK(solver=ik_solver, obstacles=obstacles)
+        nv = self.robot.model.nv
+        corners = sole_corners(model, self.index)
+        self.foot_contacts = tuple(
+            SurfaceContact(
+                f"{side}_foot", self.robot.sole_frames[i], corners[i], mu=g.friction,
+                fmin=g.corner_fmin, kd=g.contact_kd,
+            )
+            for i, side in enumerate(SIDES)
+        )
+        self.hand_contacts = tuple(
+            PointContact(
+                f"{side}_hand", self.robot.grasp_frames[i], bilateral=True, fmax=g.hand_fmax,
+                kd=g.contact_kd,
+            )
+            for i, side in enumerate(SIDES)
+        )
+        self.com_task = ComTask(g.com_weight, g.com_kp, g.com_kd)
+        self.momentum_task = AngularMomentumTask(g.momentum_weight, g.momentum_kd)
+        self.torso_task = FrameTask(
+            self.robot.torso_frame, "torso", g.torso_weight, g.torso_kp, g.torso_kd,
+            mask=(0, 0, 0, 1, 1, 1),
+        )
+        self.foot_tasks = tuple(
+            FrameTask(self.robot.sole_frames[i], f"{side}_foot", g.foot_weight, g.foot_kp,
+                      g.foot_kd)
+            for i, side in enumerate(SIDES)
+        )
+        self.hand_tasks = tuple(
+            FrameTask(self.robot.grasp_frames[i], f"{side}_hand", g.hand_weight, g.hand_kp,
+                      g.hand_kd, mask=(1, 1, 1, 0, 0, 0))
+            for i, side in enumerate(SIDES)
+        )
+        self.posture_task = PostureTask(nv, g.posture_weight, g.posture_kp, g.posture_kd)
+        model_pin = self.robot.model
+        self._joint_limits = (
+            np.array(model_pin.lowerPositionLimit[7:]),
+            np.array(model_pin.upperPositionLimit[7:]),
+        )
+        self._qps: dict[SupportSet, WholeBodyQP] = {}
+        self.support = DOUBLE_SUPPORT
+        self.references: TaskReferences | None = None
+        self.joint_reference: JointReference | None = None
+        self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
+        self._hand_hold: list[FrameReference | None] = [None, None]
+        self._torso_rotation = np.eye(3)
+        self._tick = 0
+        self._last_tau = np.zeros(nv - 6)
+
+    # ------------------------------------------------------------------ setup
+    @property
+    def qp(self) -> WholeBodyQP:
+        """The QP of the current support set (built on first use)."""
+        qp = self._qps.get(self.support)
+        if qp is None:
+            contacts: list[Contact] = [
+                c for c, on in zip(self.foot_contacts, self.support.feet, strict=True) if on
+            ]
+            contacts += [
+                c for c, on in zip(self.hand_contacts, self.support.hands, strict=True) if on
+            ]
+            g = self.gains
+            qp = WholeBodyQP(
+                self.robot.model.nv, contacts, self.index.ctrl_low, self.index.ctrl_high,
+                force_weight=g.force_weight, acc_regularisation=g.acc_regularisation,
+                eps_abs=g.qp_eps, max_iter=g.qp_max_iter, max_iter_in=g.qp_max_iter_in,
+                joint_limits=self._joint_limits if g.joint_limit_horizon > 0.0 else None,
+                limit_horizon=max(g.joint_limit_horizon, 1e-3),
+            )
+            qp.set_force_reference(self.kin.mass)
+            self._qps[self.support] = qp
+        return qp
+
+    @property
+    def qp_failures(self) -> int:
+        """QP failures (fallbacks used) over all contact sets since construction."""
+        return sum(qp.failures for qp in self._qps.values())
+
+    def reset(self, data: mujoco.MjData) -> None:
+        """Initialise from the state in ``data``: hold the current CoM, feet and torso."""
+        q, v = self.state_map.from_data(data)
+        self.kin.update(q, v)
+        self._foot_hold = [self._pose_of(c.frame) for c in self.foot_contacts]
+        self._hand_hold = [
+            FrameReference(*self._pose_of(c.frame)) if on else None
+            for c, on in zip(self.hand_contacts, self.support.hands, strict=True)
+        ]
+        torso = self.kin.frame_pose(self.robot.torso_frame).rotation
+        yaw = float(np.arctan2(torso[1, 0], torso[0, 0]))
+        self._torso_rotation = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+        self.ik.reset(q)
+        self.joint_reference = JointReference(q=q.copy(), v=np.zeros_like(v))
+        self.references = TaskReferences(com=CoMReference(self.kin.com.copy()))
+        self._tick = 0
+        self._last_tau = np.zeros(self.robot.model.nv - 6)
+
+    def _pose_of(self, frame: int) -> tuple[np.ndarray, np.ndarray]:
+        pose = self.kin.frame_pose(frame)
+        return pose.translation.copy(), pose.rotation.copy()
+
+    def set_support(self, support: SupportSet) -> None:
+        """Switch the contact set (call at a contact switch). A foot entering the set holds
+        the pose it has now; the new QP starts from the last torques."""
+        if support == self.support:
+            return
+        for i, on in enumerate(support.feet):
+            if on and not self.support.feet[i]:
+                self._foot_hold[i] = self._pose_of(self.foot_contacts[i].frame)
+        for i, on in enumerate(support.hands):
+            if on and not self.support.hands[i]:
+                self._hand_hold[i] = FrameReference(*self._pose_of(self.hand_contacts[i].frame))
+            elif not on:
+                self._hand_hold[i] = None
+        self.support = support
+        self.qp.set_previous_torques(self._last_tau)
+
+    def set_references(self, refs: TaskReferences) -> None:
+        """The planner's references for this tick (kept until replaced)."""
+        self.references = refs
+
+    # ------------------------------------------------------------------ loop
+    def _set_targets(self, refs: TaskReferences, jref: JointReference) -> list[Task]:
+        com = refs.com
+        self.com_task.set_target(com.position, com.velocity, com.acceleration)
+        torso = self._torso_rotation if refs.torso_rotation is None else refs.torso_rotation
+        self.torso_task.set_target(np.zeros(3), torso)
+        self.posture_task.set_target(jref.q[7:], jref.v[6:])
+        tasks: list[Task] = [self.com_task, self.momentum_task, self.torso_task,
+                             self.posture_task]
+        for i in range(len(SIDES)):
+            if not self.support.feet[i]:
+                foot = refs.feet[i]
+                task = self.foot_tasks[i]
+                if foot is None:
+                    task.set_target(*self._foot_hold[i])
+                else:
+                    task.set_target(foot.position, foot.rotation, foot.velocity,
+                                    foot.acceleration)
+                tasks.append(task)
+            hand = refs.hands[i]
+            if hand is not None and not self.support.hands[i]:
+                self.hand_tasks[i].set_target(hand.position, hand.rotation, hand.velocity,
+                                              hand.acceleration)
+                tasks.append(self.hand_tasks[i])
+        return tasks
+
+    def step(self, data: mujoco.MjData) -> ControlInfo:
+        """Compute and write the torques for the state in ``data`` (call before mj_step)."""
+        t0 = time.perf_counter()
+        if self.references is None or self.joint_reference is None:
+            self.reset(data)
+        refs = self.references
+        if refs is None or self.joint_reference is None:  # pragma: no cover - reset sets both
+            raise WblError("controller: references missing after reset")
+        q, v = self.state_map.from_data(data)
+        ik_s = 0.0
+        if self._tick % self.gains.ik_period == 0:
+            ti = time.perf_counter()
+            hold = (self._foot_hold[0], self._foot_hold[1])
+            torso = self._torso_rotation if refs.torso_rotation is None else refs.torso_rotation
+            dt_ik = self.gains.ik_period * self.timestep
+            ik_refs = refs
+            if any(h is not None and r is None for h, r in zip(self._hand_hold, refs.hands,
+                                                                strict=True)):
+                hands = tuple(r if r is not None else h
+                              for h, r in zip(self._hand_hold, refs.hands, strict=True))
+                ik_refs = dataclasses.replace(refs, hands=(hands[0], hands[1]))
+            self.joint_reference = self.ik.update(ik_refs, hold, torso, dt_ik)
+            ik_s = time.perf_counter() - ti
+        self._tick += 1
+        self.kin.update(q, v)
+        tasks = self._set_targets(refs, self.joint_reference)
+        result = self.qp.solve(self.kin, tasks)
+        tau = self.index.write_ctrl(data, result.tau)
+        self._last_tau = tau
+        return ControlInfo(
+            qp=result, tau=tau, com=self.kin.com.copy(), com_ref=refs.com.position,
+            ik_s=ik_s, total_s=time.perf_counter() - t0,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"WholeBodyController(support={self.support.names}, tick={self._tick}, "
+            f"qp_failures={self.qp_failures})"
+        )

@@ -1,0 +1,59 @@
+"""Weights and gains of the whole-body controller (one frozen record, defaults tuned on the
+stand and push tests; see tests/test_control_sim.py)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class ControllerGains:
+    """QP task weights [cost per (task unit/s²)²], PD gains [1/s²], [1/s], contact settings.
+
+    Attributes:
+        com_weight, com_kp, com_kd: CoM task.
+        momentum_weight, momentum_kd: centroidal angular momentum damping.
+        torso_weight, torso_kp, torso_kd: torso orientation.
+        foot_weight, foot_kp, foot_kd: swing-foot SE(3) task.
+        hand_weight, hand_kp, hand_kd: free-hand position task (when a reference is given).
+        posture_weight, posture_kp, posture_kd: posture toward the IK reference.
+        force_weight: force regularisation toward an equal share of the weight.
+        acc_regularisation: ε‖ν̇‖².
+        friction: μ of the feet (the pyramid uses μ/√2).
+        corner_fmin: minimum normal force per stance corner [N].
+        contact_kd: velocity damping in the contact rows [1/s].
+        hand_fmax: grasp force bound per component [N].
+        joint_limit_horizon: horizon T [s] of the joint-limit acceleration bounds (0: off).
+        ik_period: run the IK every this many control ticks.
+        qp_eps: ProxSuite absolute tolerance; qp_max_iter, qp_max_iter_in: its outer and inner
+            iteration caps.
+    """
+
+    com_weight: float = 10.0
+    com_kp: float = 100.0
+    com_kd: float = 20.0
+    momentum_weight: float = 0.05
+    momentum_kd: float = 10.0
+    torso_weight: float = 2.0
+    torso_kp: float = 100.0
+    torso_kd: float = 20.0
+    foot_weight: float = 10.0
+    foot_kp: float = 400.0
+    foot_kd: float = 40.0
+    hand_weight: float = 1.0
+    hand_kp: float = 100.0
+    hand_kd: float = 20.0
+    posture_weight: float = 0.05
+    posture_kp: float = 40.0
+    posture_kd: float = 12.0
+    force_weight: float = 1e-5
+    acc_regularisation: float = 1e-6
+    friction: float = 0.7
+    corner_fmin: float = 2.0
+    contact_kd: float = 0.0
+    hand_fmax: float = 800.0
+    joint_limit_horizon: float = 0.05
+    ik_period: int = 10
+    qp_eps: float = 1e-6
+    qp_max_iter: int = 50
+    qp_max_iter_in: int = 30

@@ -1,0 +1,264 @@
+r"""Reference layer: mink differential IK turning task-space references into a joint reference.
+
+A :class:`mink.Configuration` on the robot *alone* (``models/humanoid.xml``, no scene joints,
+since mink optimises every dof it is given) is integrated kinematically at the IK rate:
+
+.. math:: \min_{\Delta q} \sum_i \|J_i \Delta q + \alpha_i e_i\|^2_{W_i} + \lambda\|\Delta q\|^2
+          \ \text{s.t. configuration, velocity and collision limits},
+
+with tasks on the CoM, both soles (SE(3)), both grasp sites (position), the torso orientation
+and a posture (the ``home`` keyframe). The collision limit keeps the two legs apart (thigh,
+shank and foot geoms of one leg against those of the other) and, when the caller passes the
+scene's static boxes (:class:`BoxObstacle`, e.g. stair treads; added as world geoms, so no dof),
+the hands and forearms clear of them. The result (q_ref, v_ref = Δq/dt) feeds the QP's posture
+task.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mink
+import mujoco
+import numpy as np
+import qpsolvers
+from qpsolvers.exceptions import QPError
+
+from wbl_mujoco.control.references import JointReference, TaskReferences
+from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.robot.model import (
+    GRASP_SITES,
+    HOME_KEY,
+    JOINT_NAMES,
+    SIDES,
+    SOLE_SITES,
+    TORSO_BODY,
+    humanoid_xml,
+)
+from wbl_mujoco.robot.robot_index import RobotIndex
+from wbl_mujoco.robot.state import StateMap
+
+_LOG = logging.getLogger(__name__)
+
+LEG_COLLISION_GEOMS = ("thigh", "shank", "foot")
+"""Per-leg geoms (``<side>_<name>``) kept apart by the collision-avoidance limit."""
+
+
+class DisplacementCollisionLimit(mink.CollisionAvoidanceLimit):
+    r"""mink's collision-avoidance velocity damper with its bound in displacement units.
+
+    mink 1.3 solves for the displacement Δq (its velocity limit bounds Δq by dt·v_max), but the
+    collision limit bounds the normal approach by :math:`\gamma (d - d_{min}) / dt`, a velocity,
+    which lets a 10 ms IK step pass straight through the other leg. Here the bound is the
+    intended damper :math:`n^\top J \Delta q \le \gamma (d - d_{min})` [m], also when
+    :math:`d < d_{min}` (a negative bound pushes the pair apart again; mink holds it at 0, so
+    linearisation errors could accumulate into a penetration).
+    """
+
+    def compute_qp_inequalities(
+        self, configuration: mink.Configuration, dt: float
+    ) -> mink.Constraint:
+        constraint = super().compute_qp_inequalities(configuration, dt)
+        h = np.array(constraint.h, dtype=np.float64)
+        fromto = np.zeros(6)
+        for idx in np.flatnonzero(np.isfinite(h)):
+            g1, g2 = self.geom_id_pairs[idx]
+            dist = mujoco.mj_geomDistance(
+                self.model, configuration.data, g1, g2, self.collision_detection_distance, fromto
+            )
+            h[idx] = self.gain * (dist - self.minimum_distance_from_collisions)
+        return mink.Constraint(G=constraint.G, h=h)
+
+
+@dataclass(frozen=True)
+class BoxObstacle:
+    """A static box of the scene the hands must keep clear of (e.g. a stair tread).
+
+    Attributes:
+        name: geom name in the IK model (must not clash with robot names).
+        center: box centre in the world [m].
+        half_size: half extents along the world axes [m].
+    """
+
+    name: str
+    center: tuple[float, float, float]
+    half_size: tuple[float, float, float]
+
+
+HAND_COLLISION_GEOMS = ("hand", "forearm")
+"""Per-arm geoms (``<side>_<name>``) kept clear of the :class:`BoxObstacle` s."""
+
+
+def ik_model(obstacles: Sequence[BoxObstacle] = ()) -> mujoco.MjModel:
+    """The humanoid alone, plus static obstacle geoms on the world body (no extra dof)."""
+    spec = mujoco.MjSpec.from_file(str(humanoid_xml()))
+    for box in obstacles:
+        if any(h <= 0.0 for h in box.half_size):
+            raise WblError(f"obstacle {box.name!r}: half sizes must be > 0, got {box.half_size}")
+        spec.worldbody.add_geom(
+            name=box.name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=list(box.center),
+            size=list(box.half_size), contype=1, conaffinity=1,
+        )
+    try:
+        return spec.compile()
+    except ValueError as err:
+        raise WblError(f"IK model with obstacles does not compile: {err}") from err
+
+
+class ReferenceIK:
+    """mink IK on the humanoid alone (plus optional static obstacles, which add no dof).
+
+    Args:
+        solver: qpsolvers solver name (``"daqp"`` or ``"proxqp"``).
+        joint_velocity_limit: |q̇| bound of every actuated joint [rad/s].
+        com_cost, foot_cost, hand_cost, torso_cost, posture_cost: mink task costs.
+        damping: Levenberg-Marquardt damping of the IK QP.
+        collision_margin: minimum distance between the legs, and between the hands/forearms
+            and each obstacle [m].
+        obstacles: static boxes (stairs) the hands and forearms must keep clear of.
+    """
+
+    def __init__(
+        self,
+        solver: str = "daqp",
+        joint_velocity_limit: float = 8.0,
+        com_cost: float = 10.0,
+        foot_cost: float = 10.0,
+        hand_cost: float = 1.0,
+        torso_cost: float = 2.0,
+        posture_cost: float = 0.1,
+        damping: float = 1e-3,
+        collision_margin: float = 0.02,
+        obstacles: Sequence[BoxObstacle] = (),
+    ) -> None:
+        if solver not in qpsolvers.available_solvers:
+            raise WblError(
+                f"IK solver {solver!r} is not installed; available: "
+                f"{', '.join(sorted(qpsolvers.available_solvers))}"
+            )
+        self.model = ik_model(obstacles)
+        self.state_map = StateMap.from_index(RobotIndex.from_model(self.model, ""))
+        self.solver = solver
+        self.damping = damping
+        self.configuration = mink.Configuration(self.model)
+        self.configuration.update_from_keyframe(HOME_KEY)
+        self.com_task = mink.ComTask(cost=com_cost)
+        self.foot_tasks = [
+            mink.FrameTask(site, "site", position_cost=foot_cost, orientation_cost=foot_cost)
+            for site in SOLE_SITES
+        ]
+        self.hand_tasks = [
+            mink.FrameTask(site, "site", position_cost=hand_cost, orientation_cost=0.0)
+            for site in GRASP_SITES
+        ]
+        self.torso_task = mink.FrameTask(
+            TORSO_BODY, "body", position_cost=0.0, orientation_cost=torso_cost
+        )
+        self.posture_task = mink.PostureTask(self.model, cost=posture_cost)
+        self.posture_task.set_target_from_configuration(self.configuration)
+        left = [f"{SIDES[0]}_{n}" for n in LEG_COLLISION_GEOMS]
+        right = [f"{SIDES[1]}_{n}" for n in LEG_COLLISION_GEOMS]
+        pairs: list[tuple[list[str], list[str]]] = [(left, right)]
+        if obstacles:
+            arms = [f"{side}_{n}" for side in SIDES for n in HAND_COLLISION_GEOMS]
+            pairs.append((arms, [box.name for box in obstacles]))
+        self.limits = [
+            mink.ConfigurationLimit(self.model),
+            mink.VelocityLimit(self.model, {j: joint_velocity_limit for j in JOINT_NAMES}),
+            DisplacementCollisionLimit(
+                self.model,
+                geom_pairs=pairs,
+                minimum_distance_from_collisions=collision_margin,
+                collision_detection_distance=collision_margin + 0.08,
+            ),
+        ]
+        self._v = np.zeros(self.model.nv)
+        self.failures = 0
+
+    def reset(self, q: np.ndarray) -> None:
+        """Restart the IK at Pinocchio configuration ``q`` (29,); posture target stays home."""
+        self.configuration.update(self.state_map.q_to_mujoco(q))
+        self._v[:] = 0.0
+
+    def _se3(self, position: np.ndarray, rotation: np.ndarray) -> mink.SE3:
+        return mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
+
+    def set_foot_pose(self, side: int, position: np.ndarray, rotation: np.ndarray) -> None:
+        """Target of sole ``side`` (0 left, 1 right)."""
+        self.foot_tasks[side].set_target(self._se3(position, rotation))
+
+    def update(
+        self,
+        refs: TaskReferences,
+        foot_poses: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+        torso_rotation: np.ndarray,
+        dt: float,
+    ) -> JointReference:
+        """One IK step of length ``dt`` [s] toward ``refs``.
+
+        Args:
+            refs: the planner's references (CoM, hands; feet where given).
+            foot_poses: per side (position, rotation) used for feet whose reference is None.
+            torso_rotation: torso orientation target (3, 3).
+            dt: integration step [s].
+
+        Returns:
+            The joint reference (Pinocchio layout). A failing IK solve (mink/qpsolvers error)
+            keeps the previous configuration with zero velocity and counts a failure.
+        """
+        if dt <= 0.0:
+            raise WblError(f"IK step dt must be > 0, got {dt}")
+        self.com_task.set_target(refs.com.position)
+        tasks: list = [self.com_task, self.torso_task, self.posture_task]
+        for side in range(len(SIDES)):
+            foot = refs.feet[side]
+            pos, rot = (
+                (foot.position, foot.rotation) if foot is not None else foot_poses[side]
+            )
+            self.foot_tasks[side].set_target(self._se3(pos, rot))
+            tasks.append(self.foot_tasks[side])
+            hand = refs.hands[side]
+            if hand is not None:
+                self.hand_tasks[side].set_target(self._se3(hand.position, hand.rotation))
+                tasks.append(self.hand_tasks[side])
+        self.torso_task.set_target(self._se3(np.zeros(3), torso_rotation))
+        try:
+            vel = mink.solve_ik(
+                self.configuration,
+                tasks,
+                dt,
+                self.solver,
+                damping=self.damping,
+                limits=self.limits,
+            )
+            self.configuration.integrate_inplace(vel, dt)
+            self._v[:] = vel
+        except (mink.MinkError, QPError, ValueError) as err:  # fallback: hold the reference
+            self.failures += 1
+            self._v[:] = 0.0
+            _LOG.warning("mink IK step failed (%s); holding the previous joint reference", err)
+        sm = self.state_map
+        q = sm.q_to_pin(self.configuration.q)
+        return JointReference(q=q, v=sm.v_to_pin(q, self._v))
+
+    def solve_static(
+        self,
+        refs: TaskReferences,
+        foot_poses: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+        iterations: int = 300,
+        dt: float = 0.01,
+    ) -> np.ndarray:
+        """Iterate the IK to convergence on fixed targets; returns the Pinocchio q (29,).
+
+        For an *initial* state matching a plan's first instant (CoM over given footholds);
+        the closed loop then starts from it. The IK's own state ends at that configuration.
+        """
+        torso = np.eye(3) if refs.torso_rotation is None else refs.torso_rotation
+        for _ in range(iterations):
+            jref = self.update(refs, foot_poses, torso, dt)
+        return jref.q
+
+    def __repr__(self) -> str:
+        return f"ReferenceIK(solver={self.solver!r}, failures={self.failures})"
