@@ -23,7 +23,7 @@ from pathlib import Path  # noqa: E402
 import mujoco  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from wbl_mujoco.control.grasp import HandleSwing  # noqa: E402
+from wbl_mujoco.control.handle_swing import HandleSwing  # noqa: E402
 from wbl_mujoco.record.video import VideoRecorder, tracking_camera  # noqa: E402
 from wbl_mujoco.world.parse import load_scenario  # noqa: E402
 

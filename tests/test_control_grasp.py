@@ -18,9 +18,9 @@ from wbl_mujoco.control.grasp import (
     GRASP_RADIUS,
     GRASP_TIMECONST,
     GraspManager,
-    HandleSwing,
     grasp_model,
 )
+from wbl_mujoco.control.handle_swing import HandleSwing
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.robot.robot_index import RobotIndex
 from wbl_mujoco.world.handle import grasp_equality_name
