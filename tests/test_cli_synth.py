@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -19,6 +20,10 @@ def test_paper_spec(tmp_path, capsys) -> None:
     data = json.loads((tmp_path / "automaton.json").read_text())
     assert len(data["states"]) == 38
     assert (tmp_path / "automaton.dot").read_text().startswith("digraph")
+    # atomic writes keep the usual file mode, not the temporary file's 0600
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (tmp_path / "automaton.json").stat().st_mode & 0o777 == 0o666 & ~mask
 
 
 def test_unrealizable_exits_1_with_diagnosis(tmp_path, capsys) -> None:

@@ -17,6 +17,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from wbl_mujoco.exceptions import OutputError
+from wbl_mujoco.record.atomic import umask
 
 
 def tracking_camera(body_id: int, distance: float = 3.6, azimuth: float = 90.0,
@@ -96,6 +97,7 @@ class VideoRecorder:
             self._writer.close()
             self._renderer.close()
             if self.frames:
+                os.chmod(self._tmp, 0o666 & ~umask())  # mkstemp makes 0600
                 os.replace(self._tmp, self.path)
         finally:
             self._tmp.unlink(missing_ok=True)

@@ -13,12 +13,12 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from wbl_mujoco.exceptions import OutputError
+from wbl_mujoco.record.atomic import write_bytes_atomic
 
 GL_FAILURE = 3  # exit code of the child process when no OpenGL context can be made
 FOVY = 45.0  # [deg], MuJoCo's default free-camera field of view
@@ -76,19 +76,7 @@ def write_png(image: np.ndarray, out: Path) -> None:
     out = Path(out)
     if not out.parent.is_dir():
         raise OutputError(f"{out}: folder {out.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".png", dir=out.parent)
-    os.close(fd)
-    try:
-        iio.imwrite(tmp, image, extension=".png")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
-        os.replace(tmp, out)
-    except OSError as exc:
-        raise OutputError(f"{out}: cannot write: {exc}") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_bytes_atomic(out, iio.imwrite("<bytes>", image, extension=".png"))
 
 
 def render_file(path: str | Path, out: str | Path, width: int = 1600, height: int = 900,
