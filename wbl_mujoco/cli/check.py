@@ -11,10 +11,12 @@ import argparse
 import sys
 from collections import Counter
 
+from wbl_mujoco.cli.args import levels
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help="scenario TOML files")
-    parser.add_argument("--levels", type=int, default=3,
+    parser.add_argument("--levels", type=levels, default=3,
                         help="keyframe levels per axis N (default 3, the paper's)")
 
 

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import argparse
 
+from wbl_mujoco.cli.args import levels
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", help="scenario TOML file")
     parser.add_argument("--out", required=True, help="folder for the PNG figures")
-    parser.add_argument("--levels", type=int, default=3, help="keyframe levels N (default 3)")
+    parser.add_argument("--levels", type=levels, default=3, help="keyframe levels N (default 3)")
     parser.add_argument("--com-height", type=float, default=None,
                         help="nominal CoM height above the stance foot [m] (default 0.88)")
 

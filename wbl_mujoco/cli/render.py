@@ -8,13 +8,15 @@ from __future__ import annotations
 
 import argparse
 
+from wbl_mujoco.cli.args import levels
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="scenario TOML file")
     parser.add_argument("--out", default="scene.png", help="PNG to write (default scene.png)")
     parser.add_argument("--width", type=int, default=1600, help="pixels (default 1600)")
     parser.add_argument("--height", type=int, default=900, help="pixels (default 900)")
-    parser.add_argument("--levels", type=int, default=3, help="keyframe levels N (default 3)")
+    parser.add_argument("--levels", type=levels, default=3, help="keyframe levels N (default 3)")
 
 
 def run(args: argparse.Namespace) -> int:

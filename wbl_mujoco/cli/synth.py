@@ -11,6 +11,7 @@ import json
 import time
 from pathlib import Path
 
+from wbl_mujoco.cli.args import levels
 from wbl_mujoco.exceptions import SpecError
 from wbl_mujoco.record.atomic import ensure_dir, write_text_atomic
 
@@ -18,7 +19,7 @@ PAPER_STATES, PAPER_TRANSITIONS = 27, 148  # paper Section VII, for N = 3
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--levels", type=int, default=None,
+    p.add_argument("--levels", type=levels, default=None,
                    help="keyframe levels N per axis (default 3, the paper's)")
     p.add_argument("--keyframes", choices=("env", "sys"), default=None,
                    help="who owns the keyframe q: env (paper, default) or sys (goal GF nominal)")
