@@ -1,0 +1,462 @@
+r"""The scenario driver: plan a list of step commands and walk it in MuJoCo physics at 1 kHz.
+
+One run of :class:`ScenarioDriver`:
+
+1. plan the commands (:func:`wbl_mujoco.phase_space.plan_steps`);
+2. set the initial state, the only write of ``qpos`` (before the run): the configuration that
+   :meth:`ReferenceIK.solve_static` finds for the plan's first instant (CoM and both soles
+   flat on the start tread), at rest;
+3. per tick (the model's 1 ms timestep): the plan clock τ(t) (:class:`PlanClock`: real time
+   by default, or :class:`TimeShiftClock`, the measured phase-space progress) ->
+   ``plan.sample(τ)`` -> :func:`phase_from_reference` -> support set (a planned touchdown
+   joins it when MuJoCo reports the foot touching, :class:`TouchdownGate`) and references ->
+   controller torques -> the human driver's mocap update -> ``mujoco.mj_step``; then the
+   per-tick monitors (:class:`FallMonitor`, :class:`ContactMonitor`) on the new state;
+4. per step k (the plan-clock interval of ``plan.steps[k]``): a :class:`StepMeasurement` for
+   the :class:`RelationMonitor`:
+
+   - apex velocity: the CoM's ẋ when the measured CoM x first passes the stance sole's x;
+   - step length: x of the swing sole at its touchdown minus x of the stance sole at its own
+     touchdown (MuJoCo sole sites);
+   - contact mismatch: time the MuJoCo contacts do not realise s_k during the body of the
+     step (where the plan's own contact flags realise s_k: not the launch's double support of
+     step 0), outside windows of ``switch_window`` [s] (plan time) around each planned contact
+     switch;
+   - mode: the mode p of the plan samples the controller ran.
+
+The robot moves only by actuator torques and contact forces: after the initial state the
+driver writes ``data.ctrl`` (through the controller) and the humans' mocap poses, nothing else.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wbl_mujoco.control.controller import WholeBodyController
+from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, TouchdownGate
+from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.ik import BoxObstacle
+from wbl_mujoco.control.plan_adapter import phase_from_reference
+from wbl_mujoco.control.references import (
+    CoMReference,
+    FrameReference,
+    SupportSet,
+    TaskReferences,
+)
+from wbl_mujoco.monitor.base import Violation
+from wbl_mujoco.monitor.contacts import ContactReader, ContactState
+from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor, GoalMonitor
+from wbl_mujoco.monitor.relation import (
+    RelationMonitor,
+    StepMeasurement,
+    contact_set_matches,
+    expected_contacts,
+)
+from wbl_mujoco.phase_space import (
+    KeyframeGrid,
+    Plan,
+    PlannerParams,
+    Reference,
+    StepCommand,
+    plan_steps,
+)
+from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES
+from wbl_mujoco.run.trace import DiscreteStep
+from wbl_mujoco.spec.vocabulary import Mode
+from wbl_mujoco.world.scene import ROBOT_PREFIX, Scene
+from wbl_mujoco.world.sensing import SensedStep, TerrainSensor
+
+SWITCH_WINDOW = 0.06
+"""Half width [s] (plan time) of the window around a planned contact switch in which the
+contact set is not judged (a touchdown or lift-off takes a few ticks)."""
+
+WALK_COM_HEIGHT = 0.73
+"""Nominal CoM height [m] of the walking plans (the planner's default is 0.88), from the leg's
+reach. The hip is about 0.077 m below the CoM; the leg reaches 0.86 m from hip to sole (thigh
+0.40, shank 0.40, ankle 0.06), soles flat (no toe-off). The tightest pose of a 0.6 m step plan
+is the final stop: the CoM comes to rest over the front foot (0.05 m behind its centre) while
+the rear foot is still 0.55 m behind; that needs a hip height h with sqrt(0.55² + h²) <= 0.86,
+h <= 0.66 m, a CoM at most about 0.74 m. Measured: at 0.88 the trailing knee straightens
+during walking and the robot falls after 2-5 steps; at 0.80 all steps walk but in the stop the
+rear knee is straight (ankle at -0.62 rad), the torso tips 20 deg, an arm hits the handrail
+and the robot falls; at 0.73 the whole plan, stop included, walks (the robot then tips over
+backwards in the final hold, see tests/test_control_walk.py)."""
+
+WALK_GAINS = ControllerGains(com_weight=1000.0, com_kd=45.0, foot_weight=100.0,
+                             torso_weight=10.0)
+"""Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
+CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
+up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Measured on
+flat_walk at 0.80 m: CoM 1000 / foot 100 / torso 2 gives apex 0.60-0.69 m/s but the torso
+is the balance reserve and tips in the stop; torso 10 keeps it upright. The CoM velocity gain
+(kd 45 instead of 20) damps the excess sagittal energy after the launch (apex of step 1: 0.79
+m/s with kd 20, 0.70 with kd 45)."""
+
+YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
+YAW_POSTURE_WEIGHT = 50.0
+"""QP posture weight of :data:`YAW_JOINTS`: the pelvis yaw (both hip yaws and the waist yaw
+turning together, torso and feet fixed) is a null-space motion that a dominant CoM task uses
+freely (measured: pelvis yaw swinging by +/-40 deg, an arm then hits the handrail)."""
+YAW_IK_COST = 5.0
+"""mink posture cost of :data:`YAW_JOINTS` in the reference IK (default 0.1), for the same
+null space: without it the IK reference itself drifts to the hip-yaw limits on long steps."""
+
+SETTLE_S = 1.0
+"""Simulated time [s] the robot holds the plan's final reference after its end before the
+run's end is judged (a robot tipping over at the end falls within it)."""
+
+TickHook = Callable[[mujoco.MjData, float], None]
+"""Called after every physics step with (data, plan time τ [s])."""
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """One step as walked.
+
+    Attributes:
+        measurement: what the relation monitor judged.
+        stance_sole: (3,) stance sole position at the step's start [m].
+        landing_sole: (3,) swing sole position at its touchdown [m] (NaN if not reached).
+        planned_apex_velocity, planned_step_length: the plan's values [m/s], [m].
+        to_tread: the tread the swing foot should land on.
+    """
+
+    measurement: StepMeasurement
+    stance_sole: tuple[float, float, float]
+    landing_sole: tuple[float, float, float]
+    planned_apex_velocity: float
+    planned_step_length: float
+    to_tread: int
+
+
+@dataclass(frozen=True)
+class DriveResult:
+    """What a run measured.
+
+    Attributes:
+        scenario: scenario name.
+        steps: per walked step its record (fewer than planned when the robot fell).
+        violations: all monitor violations (physical, relation, goal), in time order.
+        com_rms: RMS of ‖c − c_ref(τ)‖ over the run [m].
+        com_max: largest ‖c − c_ref(τ)‖ [m].
+        qp_failures, ik_failures: fallbacks used by the QP and the IK layer.
+        sim_s: simulated time [s]; wall_s: wall-clock time of the loop [s].
+        plan_t_end: the plan's duration [s]; plan_time: plan clock reached [s].
+        fell: the fall monitor fired.
+    """
+
+    scenario: str
+    steps: tuple[StepRecord, ...]
+    violations: tuple[Violation, ...]
+    com_rms: float
+    com_max: float
+    qp_failures: int
+    ik_failures: int
+    sim_s: float
+    wall_s: float
+    plan_t_end: float
+    plan_time: float
+    fell: bool
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second of the loop."""
+        return self.sim_s / self.wall_s if self.wall_s > 0.0 else math.inf
+
+    def violations_of(self, monitor: str, clause: str | None = None) -> list[Violation]:
+        return [v for v in self.violations
+                if v.monitor == monitor and (clause is None or v.clause == clause)]
+
+    def summary(self) -> str:
+        lines = [
+            f"{self.scenario}: {len(self.steps)} steps, fell={self.fell}, CoM RMS "
+            f"{100 * self.com_rms:.2f} cm (max {100 * self.com_max:.2f}), QP failures "
+            f"{self.qp_failures}, IK failures {self.ik_failures}, RTF "
+            f"{self.real_time_factor:.2f}, plan clock {self.plan_time:.2f}/{self.plan_t_end:.2f}"
+            f" s in {self.sim_s:.2f} s"
+        ]
+        for r in self.steps:
+            m = r.measurement
+            apex = float("nan") if m.apex_velocity is None else m.apex_velocity
+            length = float("nan") if m.step_length is None else m.step_length
+            lines.append(
+                f"  k={m.k} apex {apex:.3f} (plan {r.planned_apex_velocity:.3f}) m/s, length "
+                f"{length:.3f} (plan {r.planned_step_length:.3f}) m, landing "
+                f"({r.landing_sole[0]:.3f}, {r.landing_sole[1]:.3f}, {r.landing_sole[2]:.3f}),"
+                f" contact mismatch {m.contact_mismatch:.3f} s"
+            )
+        lines += [f"  {v}" for v in self.violations]
+        return "\n".join(lines)
+
+
+def scene_obstacles(scene: Scene) -> tuple[BoxObstacle, ...]:
+    """The scene's tread boxes and handrails (capsules along x, as their bounding boxes) as IK
+    obstacles: the hands and forearms keep clear of them."""
+    out = []
+    m = scene.model
+    for g in range(m.ngeom):
+        name = m.geom(g).name
+        if name.startswith("tread_") and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+            out.append(BoxObstacle(name, tuple(m.geom_pos[g]), tuple(m.geom_size[g])))
+        elif (name.startswith(("rail_left_", "rail_right_"))
+              and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE):
+            radius, half = float(m.geom_size[g][0]), float(m.geom_size[g][1])
+            out.append(BoxObstacle(name, tuple(m.geom_pos[g]),
+                                   (half + radius, radius, radius)))
+    return tuple(out)
+
+
+def _xyz(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+class _StepTracker:
+    """Accumulates the measurements of the current step."""
+
+    def __init__(self, k: int, t: float, stance: np.ndarray, sensed: SensedStep | None) -> None:
+        self.k = k
+        self.t_start = t
+        self.stance = stance.copy()
+        self.sensed = sensed
+        self.apex: float | None = None
+        self.mismatch = 0.0
+        self.seen: frozenset[str] = frozenset()
+        self.modes: set[Mode] = set()
+
+
+class ScenarioDriver:
+    """Plans step commands on a scene and walks them in closed loop.
+
+    Args:
+        scene: the compiled scenario world (robot under ``robot/``).
+        commands: one :class:`StepCommand` per step.
+        grid: the keyframe grid (cells of the relation monitor).
+        params: planner parameters (default :class:`PlannerParams` with the CoM height
+            :data:`WALK_COM_HEIGHT`).
+        gains: controller gains (default :data:`WALK_GAINS`).
+        clock: the plan clock factory (default :class:`RealTimeClock`; :class:`TimeShiftClock`
+            is the phase-progress alternative); a fresh clock per run.
+        switch_window: see :data:`SWITCH_WINDOW`.
+        touchdown_gate: switch contacts on measured touchdown (:class:`TouchdownGate`).
+        regularise_yaw: see :data:`YAW_POSTURE_WEIGHT`, :data:`YAW_IK_COST`.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        commands: Sequence[StepCommand],
+        grid: KeyframeGrid | None = None,
+        params: PlannerParams | None = None,
+        gains: ControllerGains | None = None,
+        clock: Callable[[Plan], PlanClock] | None = None,
+        switch_window: float = SWITCH_WINDOW,
+        touchdown_gate: bool = True,
+        regularise_yaw: bool = True,
+    ) -> None:
+        self.scene = scene
+        self.commands = tuple(commands)
+        self.grid = grid or KeyframeGrid(3)
+        self.params = params or PlannerParams(com_height=WALK_COM_HEIGHT)
+        self.plan = plan_steps(self.commands, scene.scenario.treads, self.grid, self.params)
+        self.model = scene.model
+        self.controller = WholeBodyController(self.model, ROBOT_PREFIX, gains or WALK_GAINS,
+                                              obstacles=scene_obstacles(scene))
+        if regularise_yaw:
+            self._regularise_yaw()
+        self.touchdown_gate = touchdown_gate
+        self.make_clock = clock or RealTimeClock
+        self.switch_window = switch_window
+        self.data = mujoco.MjData(self.model)
+        self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
+                                         | {c.t1 for c in self.plan.contact_schedule}))
+        self.standing_height = self._standing_height()
+
+    def __repr__(self) -> str:
+        return f"ScenarioDriver({self.scene.scenario.name!r}, {self.plan!r})"
+
+    def _regularise_yaw(self) -> None:
+        ctl = self.controller
+        weight = np.full(len(JOINT_NAMES), ctl.gains.posture_weight)
+        for name in YAW_JOINTS:
+            weight[JOINT_NAMES.index(name)] = YAW_POSTURE_WEIGHT
+        ctl.posture_task.set_weight(weight)
+        ik_model = ctl.ik.model
+        cost = np.full(ik_model.nv, 0.1)
+        for name in YAW_JOINTS:
+            cost[ik_model.joint(name).dofadr[0]] = YAW_IK_COST
+        ctl.ik.posture_task.set_cost(cost)
+
+    def _standing_height(self) -> float:
+        """Pelvis height above the soles at the ``home`` keyframe [m]."""
+        d = mujoco.MjData(self.model)
+        self.scene.reset(d)
+        idx = self.controller.index
+        sole_z = float(np.mean(d.site_xpos[idx.sole_sites][:, 2]))
+        return float(d.xpos[idx.root_body][2]) - sole_z
+
+    def initial_state(self) -> mujoco.MjData:
+        """Reset ``self.data`` to the plan's first instant (the only qpos write), at rest."""
+        m, d, ctl = self.model, self.data, self.controller
+        self.scene.reset(d)
+        ref = self.plan.initial_state
+        feet = tuple((np.asarray(p, dtype=float), np.eye(3)) for p in ref.foot_pos)
+        refs = TaskReferences(com=CoMReference(ref.com_pos))
+        q = ctl.ik.solve_static(refs, (feet[0], feet[1]))
+        d.qpos[ctl.index.qpos_slice] = ctl.state_map.q_to_mujoco(q)
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(m, d)
+        ctl.reset(d)
+        return d
+
+    def run(self, duration: float | None = None, stop_on_fall: bool = True,
+            on_tick: TickHook | None = None, settle: float = SETTLE_S) -> DriveResult:
+        """Walk the plan; ``duration`` [s] of simulated time (default: until the plan clock
+        has reached the plan's end and the robot has held the final reference ``settle`` [s]
+        more, at most 1.5 times the plan's length)."""
+        m, ctl, plan = self.model, self.controller, self.plan
+        d = self.initial_state()
+        idx = ctl.index
+        dt = float(m.opt.timestep)
+        horizon = duration if duration is not None else 1.5 * plan.t_end + settle
+        n_max = int(round(horizon / dt))
+        clock = self.make_clock(plan)
+        gate = TouchdownGate()
+        touching = (True, True)
+        reader = ContactReader(m, idx)
+        fall = FallMonitor(idx, self.scene.scenario.treads, self.standing_height)
+        contact = ContactMonitor()
+        relation = RelationMonitor(self.grid)
+        sensor = TerrainSensor(m)
+        humans = self.scene.human_driver()
+        sole_sites = idx.sole_sites
+        violations: list[Violation] = []
+        records: list[StepRecord] = []
+        err2 = 0.0
+        err_max = 0.0
+        ticks = 0
+        fell = False
+        tracker: _StepTracker | None = None
+        tau = 0.0
+        settled = 0.0
+        t_wall = time.perf_counter()
+        for _ in range(n_max):
+            tau = clock.time
+            ref = plan.sample(tau)
+            k = ref.k
+            if tracker is None or k != tracker.k:
+                if tracker is not None:
+                    records.append(self._close(tracker, d, relation, violations))
+                tracker = None
+                if k < len(plan.steps):
+                    stance = d.site_xpos[sole_sites[plan.steps[k].stance]]
+                    sensed = sensor.sense(d, float(stance[0]), float(stance[2]))
+                    tracker = _StepTracker(k, float(d.time), stance, sensed)
+            phase = phase_from_reference(ref, next_ref=plan.sample(tau + 1e-3))
+            support, refs = self._gate(gate, ref, phase.support, phase.references, touching, dt)
+            ctl.set_support(support)
+            ctl.set_references(refs)
+            info = ctl.step(d)
+            com_vel = ctl.kin.com_velocity()
+            humans.update(d, float(d.xpos[idx.root_body][0]))
+            mujoco.mj_step(m, d)
+            ticks += 1
+            e = float(np.linalg.norm(info.com - info.com_ref))
+            err2 += e * e
+            err_max = max(err_max, e)
+            clock.advance(dt, info.com, com_vel, ref)
+            contacts = reader.read(d)
+            touching = (FOOT_BODIES[0] in contacts.limbs, FOOT_BODIES[1] in contacts.limbs)
+            step_k = k if tracker is not None else len(plan.steps)
+            new = fall.observe(step_k, float(d.time), d, contacts)
+            new += contact.observe(step_k, float(d.time), contacts)
+            violations += new
+            if tracker is not None:
+                self._observe_step(tracker, ref, info.com, com_vel, contacts, dt, tau)
+            if on_tick is not None:
+                on_tick(d, tau)
+            if any(v.monitor == "fall" for v in new):
+                fell = True
+                if stop_on_fall:
+                    break
+            if duration is None and tau >= plan.t_end:
+                settled += dt
+                if settled >= settle:
+                    break
+        wall = time.perf_counter() - t_wall
+        if tracker is not None and not fell:
+            records.append(self._close(tracker, d, relation, violations))
+        if not fell:
+            sole_x = [float(d.site_xpos[s][0]) for s in sole_sites]
+            violations += GoalMonitor(self.scene.scenario.treads).observe(
+                len(plan.steps), float(d.time), sole_x)
+        return DriveResult(
+            scenario=self.scene.scenario.name, steps=tuple(records),
+            violations=tuple(violations), com_rms=math.sqrt(err2 / max(ticks, 1)),
+            com_max=err_max, qp_failures=ctl.qp_failures, ik_failures=ctl.ik.failures,
+            sim_s=ticks * dt, wall_s=wall, plan_t_end=plan.t_end, plan_time=tau, fell=fell,
+        )
+
+    def _gate(self, gate: TouchdownGate, ref: Reference, support: SupportSet,
+              refs: TaskReferences, touching: tuple[bool, bool], dt: float
+              ) -> tuple[SupportSet, TaskReferences]:
+        """Apply the :class:`TouchdownGate`: a planned touchdown not yet measured keeps the
+        foot swinging down onto its foothold."""
+        if not self.touchdown_gate:
+            return support, refs
+        feet_in, waits = gate.gate(support.feet, self.controller.support.feet, touching, dt)
+        if feet_in == support.feet or not (any(feet_in) or any(support.hands)):
+            return support, refs
+        feet = list(refs.feet)
+        for i, wait in enumerate(waits):
+            if not math.isnan(wait):
+                pos = np.array(ref.foot_pos[i], dtype=float)
+                pos[2] -= gate.descent * wait
+                vel = np.zeros(6)
+                vel[2] = -gate.descent
+                feet[i] = FrameReference(pos, np.eye(3), vel)
+        refs = dataclasses.replace(refs, feet=(feet[0], feet[1]))
+        support = dataclasses.replace(support, left_foot=feet_in[0], right_foot=feet_in[1])
+        return support, refs
+
+    def _observe_step(self, tr: _StepTracker, ref: Reference, com: np.ndarray,
+                      com_vel: np.ndarray, contacts: ContactState, dt: float,
+                      tau: float) -> None:
+        if tr.apex is None and com[0] >= tr.stance[0]:
+            tr.apex = float(com_vel[0])
+        tr.modes.add(ref.mode)
+        s = self.commands[tr.k].s
+        planned = ref.contacts
+        body = (sum(planned[:2]), sum(planned[2:])) == expected_contacts(s)
+        near = self._switches.size and np.min(np.abs(self._switches - tau)) < self.switch_window
+        if body and not near:
+            if not contact_set_matches(s, contacts, grasping=False):
+                tr.mismatch += dt
+                tr.seen = contacts.limbs
+
+    def _close(self, tr: _StepTracker, d: mujoco.MjData, relation: RelationMonitor,
+               violations: list[Violation]) -> StepRecord:
+        ps = self.plan.steps[tr.k]
+        cmd = self.commands[tr.k]
+        landing = d.site_xpos[self.controller.index.sole_sites[1 - ps.stance]].copy()
+        length = float(landing[0] - tr.stance[0])
+        # the sensor sees nothing only past the last tread, never from a step's stance foot
+        e_sensed = tr.sensed.e if tr.sensed is not None else cmd.e
+        meas = StepMeasurement(
+            k=tr.k, t_start=tr.t_start, t_end=float(d.time), e_sensed=e_sensed,
+            apex_velocity=tr.apex, step_length=length, contact_mismatch=tr.mismatch,
+            contact_seen=tr.seen, modes=frozenset(tr.modes),
+        )
+        step = DiscreteStep(cmd.k, cmd.e, cmd.q, cmd.s, cmd.p)
+        violations += relation.observe(step, meas)
+        return StepRecord(
+            measurement=meas, stance_sole=_xyz(tr.stance), landing_sole=_xyz(landing),
+            planned_apex_velocity=ps.apex_velocity, planned_step_length=ps.step_length,
+            to_tread=cmd.to_tread,
+        )
