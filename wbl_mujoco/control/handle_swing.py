@@ -34,27 +34,20 @@ from wbl_mujoco.control.references import (
     SupportSet,
     TaskReferences,
 )
+from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader
 from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor
+from wbl_mujoco.phase_space.geometry import GRAVITY
 from wbl_mujoco.robot.model import JOINT_NAMES, SIDES
 from wbl_mujoco.world.scenario import Scenario
 from wbl_mujoco.world.scene import ROBOT_PREFIX, build_scene
 
-GRAVITY = 9.81  # [m/s^2]
 HOLD_BEHIND = 0.0  # [m] hold phase: CoM target this far behind the landing soles' centre
 LANDING_HALF_WIDTH = 0.15  # [m] landing soles at y = +-this (wider than the 0.09 stance)
 ARM_DOWN_Y, ARM_DOWN_Z = 0.25, 0.80  # [m] released hand's final spot beside the hip (tread up)
 LANDING_SINK = 0.02  # [m] the swing feet aim this far below the far tread's top (touch for sure)
-
-def _min_jerk(x: float) -> tuple[float, float, float]:
-    """s, ds/dx, d2s/dx2 of the quintic 10x^3 - 15x^4 + 6x^5 on x clipped to [0, 1]."""
-    x = min(max(x, 0.0), 1.0)
-    s = x**3 * (10.0 - 15.0 * x + 6.0 * x * x)
-    ds = 30.0 * x * x * (1.0 - x) ** 2
-    dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
-    return s, ds, dds
 
 
 @dataclass(frozen=True)
@@ -211,7 +204,7 @@ def _foot_reference(p0: np.ndarray, p1: np.ndarray, lift: float, duration: float
     """Sole reference from p0 to p1 [m] over ``duration`` [s] (min-jerk), raised by ``lift``
     [m] at mid-flight with the bump 16 s^2 (1 - s)^2 (zero slope at both ends), flat."""
     x = min(max(tau / duration, 0.0), 1.0)
-    s, ds, dds = _min_jerk(x)
+    s, ds, dds = min_jerk(x)
     b = 16.0 * x * x * (1.0 - x) ** 2
     db = 32.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
     ddb = 32.0 * (1.0 - 6.0 * x + 6.0 * x * x)
@@ -418,7 +411,7 @@ class HandleSwing:
                 torso_release = d.xmat[idx.torso_body].reshape(3, 3).copy()
             # --- references of the phase
             if phase == "reach":
-                s, ds, dds = _min_jerk(tau / tm.reach)
+                s, ds, dds = min_jerk(tau / tm.reach)
                 delta = self.pivot - hand0
                 hands[hand] = FrameReference(
                     hand0 + s * delta, np.eye(3),
@@ -444,7 +437,7 @@ class HandleSwing:
                 target = np.r_[np.mean(d.site_xpos[idx.sole_sites][:, :2], axis=0),
                                self.after.height + 0.92]
                 com = _hermite(com_release, vcom_release, target, tm.recover, tau)
-                s = _min_jerk(tau / tm.recover)[0]
+                s = min_jerk(tau / tm.recover)[0]
                 side = 1.0 if hand == 0 else -1.0  # the hand comes down beside the hip
                 low = np.r_[target[0], target[1] + side * ARM_DOWN_Y,
                             self.after.height + ARM_DOWN_Z]

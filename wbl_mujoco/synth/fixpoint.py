@@ -32,24 +32,24 @@ def cpre_env(game: Game, z: Any) -> Any:
     return bdd.exist(enc.env_next, game.rho_e & ~sys_escapes) & game.states
 
 
-def attractor(game: Game, target: Any) -> Any:
-    """mu Y. target | cpre(Y): states from which the system can force a visit to target."""
+def _least(game: Game, target: Any, pre: Any) -> Any:
+    """mu Y. target | pre(game, Y), iterated up from the empty set."""
     y = game.bdd.false
     while True:
-        y_new = (target | cpre(game, y)) & game.states
+        y_new = (target | pre(game, y)) & game.states
         if y_new == y:
             return y
         y = y_new
+
+
+def attractor(game: Game, target: Any) -> Any:
+    """mu Y. target | cpre(Y): states from which the system can force a visit to target."""
+    return _least(game, target, cpre)
 
 
 def attractor_env(game: Game, target: Any) -> Any:
     """mu Y. target | cpre_env(Y): states from which the environment can force a visit."""
-    y = game.bdd.false
-    while True:
-        y_new = (target | cpre_env(game, y)) & game.states
-        if y_new == y:
-            return y
-        y = y_new
+    return _least(game, target, cpre_env)
 
 
 def _greatest(game: Game, safe: Any, pre: Any) -> Any:
