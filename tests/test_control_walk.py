@@ -10,6 +10,7 @@ On top: every swing foot lands on its tread, CoM tracking RMS < 3 cm, zero QP fa
 
 The runs that cannot meet every assertion yet are xfails carrying the measured numbers (not
 strict: closed-loop runs differ by millimetres between runs, and an XPASS shows in the report).
+test_flat_walk (the full bar, final stop and 1 s hold included) passes.
 """
 
 from __future__ import annotations
@@ -20,7 +21,12 @@ import numpy as np
 import pytest
 
 from wbl_mujoco.control.driver import DriveResult, ScenarioDriver
-from wbl_mujoco.control.feedback import RealTimeClock, TimeShiftClock, TouchdownGate
+from wbl_mujoco.control.feedback import (
+    RealTimeClock,
+    StopPosture,
+    TimeShiftClock,
+    TouchdownGate,
+)
 from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
 from wbl_mujoco.world.parse import load_scenario
 from wbl_mujoco.world.scene import build_scene
@@ -57,13 +63,6 @@ def assert_walked(result: DriveResult, driver: ScenarioDriver) -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "the 7 steps and the final stop walk without a fall or a forbidden contact, 0 QP "
-    "failures, landings within 3 mm of their footholds, step lengths 0.594-0.603 m in "
-    "[0.55, 0.65], apex 0.574-0.664 m/s in [0.5, 0.7] except step 1: 0.703 m/s; CoM RMS "
-    "3.3 cm (z 2.2 cm), not < 3 cm; in the final hold after the plan's end (feet together, "
-    "knees at 1.35 rad) the CoM drifts back at 0.1 m/s, the right foot carries almost no "
-    "load, and the torso passes 30 deg backwards at t = 7.77 s"))
 def test_flat_walk() -> None:
     result, driver = drive("flat_walk")
     assert_walked(result, driver)
@@ -71,8 +70,14 @@ def test_flat_walk() -> None:
 
 @pytest.mark.sim
 @pytest.mark.xfail(strict=False, reason=(
-    "step 0 (+0.05 m) walks in its cell (apex 0.577 m/s, length 0.600 m, landing 2 mm above "
-    "its tread); the torso passes 30 deg at t = 1.41 s, early in step 1 (+0.08 m)"))
+    "step 0 (+0.05 m) walks in its cell (apex 0.586 m/s, length 0.598 m, landing 3 mm above "
+    "its tread); the torso passes 30 deg at t = 1.42 s in step 1 (+0.08 m); one QP failure "
+    "(double support, t = 0.70 s) in some runs. With CoM kd 50-55 (flat_walk's step-1 apex "
+    "then 0.70 m/s, at its cell edge) 3-4 steps walk, apex 0.72-0.73 m/s in step 1 (cell "
+    "[0.5, 0.7]), an arm touches the rail at 2.15 s, the torso tips in step 3 or 4. At a 0.76 "
+    "m CoM height (kd 50) all 8 steps and the stop walk without a fall, but the apex is "
+    "0.76-0.98 m/s and the arms touch the rail in steps 3-8. The CoM runs 2-4 cm above its "
+    "reference in single support (the stance ankle at its -0.9 rad limit) and 2 cm ahead"))
 def test_stairs_moderate() -> None:
     result, driver = drive("stairs_moderate")
     assert_walked(result, driver)
@@ -143,3 +148,24 @@ def test_touchdown_gate_waits_for_contact() -> None:
         assert feet == (False, True)
     feet, _ = gate.gate((True, True), (False, True), (False, True), 0.001)
     assert feet == (True, True)
+
+
+def test_stop_posture_raises_and_centres_the_final_com() -> None:
+    driver = make_driver("flat_walk")
+    plan = driver.plan
+    sp = StopPosture(plan, height=0.80, centre_s=0.3)
+    assert sp.active and plan.step_intervals[-1, 1] < sp.t0 < sp.t1 < plan.t_end
+    # before the closing swing: the plan's own sample
+    before = plan.sample(sp.t0 - 0.01)
+    assert sp.shape(before) is before
+    # the closing swing's touchdown: the CoM at the stop height above the soles
+    end = sp.shape(plan.sample(plan.t_end))
+    soles = np.asarray(end.foot_pos)
+    assert end.com_pos[2] - soles[:, 2].mean() == pytest.approx(0.80, abs=1e-6)
+    assert end.com_pos[:2] == pytest.approx(soles[:, :2].mean(axis=0), abs=1e-6)
+    assert np.allclose(end.com_vel, 0.0) and np.allclose(end.com_acc, 0.0)
+    # in the blend the velocity reference is the derivative of the position reference
+    t, h = 0.5 * (sp.t0 + sp.t1), 1e-4
+    a, b, mid = (sp.shape(plan.sample(x)) for x in (t - h, t + h, t))
+    assert (b.com_pos - a.com_pos) / (2 * h) == pytest.approx(mid.com_vel, abs=1e-3)
+    assert mid.com_pos[2] > plan.sample(t).com_pos[2]

@@ -43,7 +43,7 @@ from wbl_mujoco.control.sole_corners import sole_corners
 from wbl_mujoco.control.tasks import AngularMomentumTask, ComTask, FrameTask, PostureTask, Task
 from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
 from wbl_mujoco.exceptions import WblError
-from wbl_mujoco.robot.model import SIDES
+from wbl_mujoco.robot.model import ROOT_BODY, SIDES
 from wbl_mujoco.robot.pinocchio_model import PinocchioRobot, build_pinocchio_model
 from wbl_mujoco.robot.robot_index import RobotIndex
 from wbl_mujoco.robot.state import StateMap
@@ -67,6 +67,12 @@ class ControlInfo:
     com_ref: np.ndarray
     ik_s: float
     total_s: float
+
+
+def _level_with_heading_of(rotation: np.ndarray) -> np.ndarray:
+    """The level rotation (3, 3) with the heading (yaw about world z) of ``rotation``."""
+    yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
+    return np.asarray(pin.utils.rpyToMatrix(0.0, 0.0, yaw))
 
 
 class WholeBodyController:
@@ -118,6 +124,10 @@ class WholeBodyController:
         self.torso_task = FrameTask(
             self.robot.torso_frame, "torso", g.torso_weight, g.torso_kp, g.torso_kd,
             mask=(0, 0, 0, 1, 1, 1),
+        )
+        self.pelvis_task = FrameTask(
+            self.robot.frame_id(ROOT_BODY), "pelvis", g.pelvis_weight, g.pelvis_kp,
+            g.pelvis_kd, mask=(0, 0, 0, 1, 1, 1),
         )
         self.foot_tasks = tuple(
             FrameTask(self.robot.sole_frames[i], f"{side}_foot", g.foot_weight, g.foot_kp,
@@ -225,6 +235,9 @@ class WholeBodyController:
         self.posture_task.set_target(jref.q[7:], jref.v[6:])
         tasks: list[Task] = [self.com_task, self.momentum_task, self.torso_task,
                              self.posture_task]
+        if self.pelvis_task.enabled:
+            self.pelvis_task.set_target(np.zeros(3), _level_with_heading_of(torso))
+            tasks.append(self.pelvis_task)
         for i in range(len(SIDES)):
             if not self.support.feet[i]:
                 foot = refs.feet[i]

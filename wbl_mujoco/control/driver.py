@@ -8,7 +8,9 @@ One run of :class:`ScenarioDriver`:
    flat on the start tread), at rest;
 3. per tick (the model's 1 ms timestep): the plan clock τ(t) (:class:`PlanClock`: real time
    by default, or :class:`TimeShiftClock`, the measured phase-space progress) ->
-   ``plan.sample(τ)`` -> :func:`phase_from_reference` -> support set (a planned touchdown
+   ``plan.sample(τ)`` (its final stop reshaped by
+   :class:`~wbl_mujoco.control.feedback.StopPosture`, and the pelvis task firm from the stop's
+   closing swing on) -> :func:`phase_from_reference` -> support set (a planned touchdown
    joins it when MuJoCo reports the foot touching, :class:`TouchdownGate`) and references ->
    controller torques -> the human driver's mocap update -> ``mujoco.mj_step``; then the
    per-tick monitors (:class:`FallMonitor`, :class:`ContactMonitor`) on the new state;
@@ -40,7 +42,7 @@ import mujoco
 import numpy as np
 
 from wbl_mujoco.control.controller import WholeBodyController
-from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, TouchdownGate
+from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.ik import BoxObstacle
 from wbl_mujoco.control.plan_adapter import phase_from_reference
@@ -87,17 +89,32 @@ h <= 0.66 m, a CoM at most about 0.74 m. Measured: at 0.88 the trailing knee str
 during walking and the robot falls after 2-5 steps; at 0.80 all steps walk but in the stop the
 rear knee is straight (ankle at -0.62 rad), the torso tips 20 deg, an arm hits the handrail
 and the robot falls; at 0.73 the whole plan, stop included, walks (the robot then tips over
-backwards in the final hold, see tests/test_control_walk.py)."""
+backwards in the final hold with the knees at 1.35 rad, which :class:`StopPosture` (the CoM
+rising to :data:`STOP_COM_HEIGHT` in the closing swing) and the firm pelvis task of the stop
+(:data:`STOP_PELVIS_GAINS`) remove). At 0.76 flat_walk's arm touches the rail in the stop
+before the closing swing; stairs_moderate then walks all 8 steps without a fall (apex too high,
+see tests/test_control_walk.py)."""
 
-WALK_GAINS = ControllerGains(com_weight=1000.0, com_kd=45.0, foot_weight=100.0,
-                             torso_weight=10.0)
+WALK_GAINS = ControllerGains(com_weight=1000.0, com_kd=60.0, foot_weight=100.0,
+                             torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
+                             pelvis_kd=10.0, joint_limit_horizon=0.1)
 """Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
 up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Measured on
 flat_walk at 0.80 m: CoM 1000 / foot 100 / torso 2 gives apex 0.60-0.69 m/s but the torso
 is the balance reserve and tips in the stop; torso 10 keeps it upright. The CoM velocity gain
-(kd 45 instead of 20) damps the excess sagittal energy after the launch (apex of step 1: 0.79
-m/s with kd 20, 0.70 with kd 45)."""
+(kd 60 instead of 20) damps the excess sagittal energy after the launch (apex of step 1 in
+[0.5, 0.7]: 0.79 m/s with kd 20, 0.703 with kd 45; kd 70 tips over in the stop). The soft
+pelvis task (weight 3, kp 10, kd 10, level with the torso's heading) restrains the pelvis
+pitch that the dominant CoM task otherwise uses freely (on stairs_moderate the pelvis pitched
+45 deg forward in the launch, the waist pitch at its -0.4 rad limit, the torso then tipping in
+step 1); a level pelvis with kp 100 (weight 5 or 20) falls in steps 0-1. The joint-limit
+horizon 0.1 s (instead of 0.05) softens the joint-limit braking: the stance ankle walks at its
+-0.9 rad limit and the waist pitch at -0.4 rad, and with 0.05 or 0.07 s ProxSuite declares
+some of those QPs primal infeasible in some runs (it is not bitwise repeatable there: 0-3
+failures on the same trajectory); with 0.1 s none was seen in 6 runs. Measured on flat_walk
+(kd 50 / 55 / 60 with horizon 0.1): step-1 apex 0.705 / 0.697 / 0.688 m/s, CoM RMS
+2.87 (no pelvis task) / 2.73 / 2.79 cm."""
 
 YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
 YAW_POSTURE_WEIGHT = 50.0
@@ -107,6 +124,20 @@ freely (measured: pelvis yaw swinging by +/-40 deg, an arm then hits the handrai
 YAW_IK_COST = 5.0
 """mink posture cost of :data:`YAW_JOINTS` in the reference IK (default 0.1), for the same
 null space: without it the IK reference itself drifts to the hip-yaw limits on long steps."""
+
+STOP_COM_HEIGHT = 0.80
+"""CoM height [m] above the stance sole the final stop rises to during the closing swing
+(:class:`~wbl_mujoco.control.feedback.StopPosture`); None in :class:`ScenarioDriver` keeps
+the plan's walking height."""
+
+STOP_PELVIS_GAINS = (20.0, 100.0, 20.0)
+"""QP weight, kp [1/s²], kd [1/s] of the pelvis orientation task (level, the torso's heading)
+from the closing swing of the final stop on, firmer than the walking one
+(:data:`WALK_GAINS`). Without a pelvis task the pelvis pitch is a null-space motion of the
+CoM and torso tasks that runs away in the stop (measured on flat_walk: pelvis from +22 deg to
+-70 deg in the 0.75 s closing swing, the waist pitch at 1.1 rad keeping the torso upright; the
+robot then tips over backwards 80 ms after the plan's end). Walking with these gains falls in
+steps 0-1."""
 
 SETTLE_S = 1.0
 """Simulated time [s] the robot holds the plan's final reference after its end before the
@@ -246,6 +277,7 @@ class ScenarioDriver:
         switch_window: see :data:`SWITCH_WINDOW`.
         touchdown_gate: switch contacts on measured touchdown (:class:`TouchdownGate`).
         regularise_yaw: see :data:`YAW_POSTURE_WEIGHT`, :data:`YAW_IK_COST`.
+        stop_height: CoM height of the final stop (:data:`STOP_COM_HEIGHT`), None: the plan's.
     """
 
     def __init__(
@@ -259,12 +291,15 @@ class ScenarioDriver:
         switch_window: float = SWITCH_WINDOW,
         touchdown_gate: bool = True,
         regularise_yaw: bool = True,
+        stop_height: float | None = STOP_COM_HEIGHT,
     ) -> None:
         self.scene = scene
         self.commands = tuple(commands)
         self.grid = grid or KeyframeGrid(3)
         self.params = params or PlannerParams(com_height=WALK_COM_HEIGHT)
         self.plan = plan_steps(self.commands, scene.scenario.treads, self.grid, self.params)
+        self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
+                             else None)
         self.model = scene.model
         self.controller = WholeBodyController(self.model, ROBOT_PREFIX, gains or WALK_GAINS,
                                               obstacles=scene_obstacles(scene))
@@ -277,6 +312,7 @@ class ScenarioDriver:
         self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
                                          | {c.t1 for c in self.plan.contact_schedule}))
         self.standing_height = self._standing_height()
+        self._pelvis_stop = False
 
     def __repr__(self) -> str:
         return f"ScenarioDriver({self.scene.scenario.name!r}, {self.plan!r})"
@@ -322,6 +358,8 @@ class ScenarioDriver:
         more, at most 1.5 times the plan's length)."""
         m, ctl, plan = self.model, self.controller, self.plan
         d = self.initial_state()
+        self._pelvis_stop = True
+        self._stop_pelvis(0.0, 0)
         idx = ctl.index
         dt = float(m.opt.timestep)
         horizon = duration if duration is not None else 1.5 * plan.t_end + settle
@@ -348,7 +386,7 @@ class ScenarioDriver:
         t_wall = time.perf_counter()
         for _ in range(n_max):
             tau = clock.time
-            ref = plan.sample(tau)
+            ref = self._sample(tau)
             k = ref.k
             if tracker is None or k != tracker.k:
                 if tracker is not None:
@@ -358,10 +396,11 @@ class ScenarioDriver:
                     stance = d.site_xpos[sole_sites[plan.steps[k].stance]]
                     sensed = sensor.sense(d, float(stance[0]), float(stance[2]))
                     tracker = _StepTracker(k, float(d.time), stance, sensed)
-            phase = phase_from_reference(ref, next_ref=plan.sample(tau + 1e-3))
+            phase = phase_from_reference(ref, next_ref=self._sample(tau + 1e-3))
             support, refs = self._gate(gate, ref, phase.support, phase.references, touching, dt)
             ctl.set_support(support)
             ctl.set_references(refs)
+            self._stop_pelvis(tau, k)
             info = ctl.step(d)
             com_vel = ctl.kin.com_velocity()
             humans.update(d, float(d.xpos[idx.root_body][0]))
@@ -402,6 +441,24 @@ class ScenarioDriver:
             com_max=err_max, qp_failures=ctl.qp_failures, ik_failures=ctl.ik.failures,
             sim_s=ticks * dt, wall_s=wall, plan_t_end=plan.t_end, plan_time=tau, fell=fell,
         )
+
+    def _stop_pelvis(self, tau: float, k: int) -> None:
+        """Level the pelvis firmly from the closing swing of the final stop on
+        (:data:`STOP_PELVIS_GAINS`); the walking gains before."""
+        sp = self.stop_posture
+        stop = sp is not None and sp.active and k >= len(self.plan.steps) and tau >= sp.t0
+        if stop == self._pelvis_stop:
+            return
+        self._pelvis_stop = stop
+        g = self.controller.gains
+        w, kp, kd = STOP_PELVIS_GAINS if stop else (g.pelvis_weight, g.pelvis_kp, g.pelvis_kd)
+        task = self.controller.pelvis_task
+        task.set_weight(w)
+        task.set_gains(kp, kd)
+
+    def _sample(self, tau: float) -> Reference:
+        ref = self.plan.sample(tau)
+        return ref if self.stop_posture is None else self.stop_posture.shape(ref)
 
     def _gate(self, gate: TouchdownGate, ref: Reference, support: SupportSet,
               refs: TaskReferences, touching: tuple[bool, bool], dt: float

@@ -14,6 +14,9 @@ class ControllerGains:
         com_weight, com_kp, com_kd: CoM task.
         momentum_weight, momentum_kd: centroidal angular momentum damping.
         torso_weight, torso_kp, torso_kd: torso orientation.
+        pelvis_weight, pelvis_kp, pelvis_kd: pelvis (floating base) orientation, level with
+            the torso target's heading (weight 0: off; a caller may switch it per phase with
+            ``controller.pelvis_task.set_weight``).
         foot_weight, foot_kp, foot_kd: swing-foot SE(3) task.
         hand_weight, hand_kp, hand_kd: free-hand position task (when a reference is given).
         posture_weight, posture_kp, posture_kd: posture toward the IK reference.
@@ -37,6 +40,9 @@ class ControllerGains:
     torso_weight: float = 2.0
     torso_kp: float = 100.0
     torso_kd: float = 20.0
+    pelvis_weight: float = 0.0
+    pelvis_kp: float = 100.0
+    pelvis_kd: float = 20.0
     foot_weight: float = 10.0
     foot_kp: float = 400.0
     foot_kd: float = 40.0
