@@ -69,7 +69,7 @@ from wbl_mujoco.phase_space import (
     StepCommand,
     plan_steps,
 )
-from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES
+from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES, NV
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
 from wbl_mujoco.world.scene import ROBOT_PREFIX, Scene
@@ -345,8 +345,7 @@ class ScenarioDriver:
         feet = tuple((np.asarray(p, dtype=float), np.eye(3)) for p in ref.foot_pos)
         refs = TaskReferences(com=CoMReference(ref.com_pos))
         q = ctl.ik.solve_static(refs, (feet[0], feet[1]))
-        d.qpos[ctl.index.qpos_slice] = ctl.state_map.q_to_mujoco(q)
-        d.qvel[:] = 0.0
+        ctl.state_map.to_data(q, np.zeros(NV), d)  # the initial state, at rest
         mujoco.mj_forward(m, d)
         ctl.reset(d)
         return d

@@ -40,7 +40,7 @@ from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader
 from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor
 from wbl_mujoco.phase_space.geometry import GRAVITY
-from wbl_mujoco.robot.model import JOINT_NAMES, SIDES
+from wbl_mujoco.robot.model import JOINT_NAMES, NV, SIDES
 from wbl_mujoco.world.scenario import Scenario
 from wbl_mujoco.world.scene import ROBOT_PREFIX, build_scene
 
@@ -314,15 +314,15 @@ class HandleSwing:
         ik.reset(ctl.state_map.from_data(d)[0])
         q = ik.solve_static(dataclasses.replace(refs, hands=(grasp_hands[0], grasp_hands[1])),
                             (feet[0], feet[1]), iterations=400)
-        d.qpos[self.index.qpos_slice] = ctl.state_map.q_to_mujoco(q)
-        mujoco.mj_forward(m, d)
-        self.com_grasp = d.subtree_com[self.index.root_body].copy()
+        probe = mujoco.MjData(m)  # kinematics of the grasping pose, off the run's data
+        ctl.state_map.to_data(q, np.zeros(NV), probe)
+        mujoco.mj_forward(m, probe)
+        self.com_grasp = probe.subtree_com[self.index.root_body].copy()
         self.scene.reset(d)
         ik.reset(ctl.state_map.from_data(d)[0])
         q = ik.solve_static(refs, (feet[0], feet[1]), iterations=400)
         ik.com_task.set_cost(10.0)
-        d.qpos[self.index.qpos_slice] = ctl.state_map.q_to_mujoco(q)
-        d.qvel[:] = 0.0
+        ctl.state_map.to_data(q, np.zeros(NV), d)  # the initial state, at rest
         mujoco.mj_forward(m, d)
         ctl.reset(d)
         return d

@@ -151,7 +151,7 @@ class Trial:
         self.data = mujoco.MjData(self.model)
         self.controller = WholeBodyController(self.model, PREFIX, gains)
         idx = self.controller.index
-        self.data.qpos[idx.qpos_slice] = idx.home_qpos(self.model)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, idx.home_key)  # the initial state
         mujoco.mj_forward(self.model, self.data)
         self.controller.reset(self.data)
         self.com0 = self.controller.kin.com.copy()
