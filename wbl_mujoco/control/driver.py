@@ -35,13 +35,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import mujoco
 import numpy as np
 
-from wbl_mujoco.control.controller import WholeBodyController
+from wbl_mujoco.control.controller import ControlInfo, WholeBodyController
 from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.ik import BoxObstacle
@@ -52,6 +53,7 @@ from wbl_mujoco.control.references import (
     SupportSet,
     TaskReferences,
 )
+from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader, ContactState
 from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor, GoalMonitor
@@ -72,6 +74,7 @@ from wbl_mujoco.phase_space import (
 from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES, NV
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
+from wbl_mujoco.world.scenario import Tread
 from wbl_mujoco.world.scene import ROBOT_PREFIX, Scene
 from wbl_mujoco.world.sensing import SensedStep, TerrainSensor
 
@@ -146,6 +149,35 @@ run's end is judged (a robot tipping over at the end falls within it)."""
 TickHook = Callable[[mujoco.MjData, float], None]
 """Called after every physics step with (data, plan time τ [s])."""
 
+BLEND_S = 0.3
+"""Duration [s] over which the references pass from the old plan to a new one after a replan
+(min-jerk weights): the plans agree on the past but a changed step ahead also reshapes the
+current step's tail (the contact switch into it), so the new plan's present may differ by
+centimetres."""
+
+
+@dataclass(frozen=True)
+class Replan:
+    """New step commands from the current step on (the executive's answer to what it sensed).
+
+    Attributes:
+        commands: all commands 0..K-1; those before the current step are unchanged.
+        waits: SLM step k -> wait at rest [s] (see :func:`~wbl_mujoco.phase_space.plan_steps`).
+        reason: one line for the log.
+    """
+
+    commands: tuple[StepCommand, ...]
+    waits: dict[int, float]
+    reason: str
+
+
+class StepHook(Protocol):
+    """Consulted every control tick before the references are sampled."""
+
+    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan) -> Replan | None:
+        """k: the plan's step at plan time τ [s]; a :class:`Replan` replaces the plan."""
+        ...
+
 
 @dataclass(frozen=True)
 class StepRecord:
@@ -195,6 +227,7 @@ class DriveResult:
     plan_t_end: float
     plan_time: float
     fell: bool
+    replans: tuple[tuple[float, str], ...] = ()
 
     @property
     def real_time_factor(self) -> float:
@@ -244,6 +277,17 @@ def scene_obstacles(scene: Scene) -> tuple[BoxObstacle, ...]:
     return tuple(out)
 
 
+def _blend(a: Reference, b: Reference, w: float) -> Reference:
+    """(1 - w) a + w b for the continuous fields; contacts, mode and step from b."""
+    def mix(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return x + w * (y - x)
+
+    return b._replace(com_pos=mix(a.com_pos, b.com_pos), com_vel=mix(a.com_vel, b.com_vel),
+                      com_acc=mix(a.com_acc, b.com_acc), foot_pos=mix(a.foot_pos, b.foot_pos),
+                      foot_vel=mix(a.foot_vel, b.foot_vel), hand_pos=mix(a.hand_pos, b.hand_pos),
+                      hand_vel=mix(a.hand_vel, b.hand_vel))
+
+
 def _xyz(v: np.ndarray) -> tuple[float, float, float]:
     return (float(v[0]), float(v[1]), float(v[2]))
 
@@ -278,6 +322,11 @@ class ScenarioDriver:
         touchdown_gate: switch contacts on measured touchdown (:class:`TouchdownGate`).
         regularise_yaw: see :data:`YAW_POSTURE_WEIGHT`, :data:`YAW_IK_COST`.
         stop_height: CoM height of the final stop (:data:`STOP_COM_HEIGHT`), None: the plan's.
+        hook: the executive (:class:`StepHook`); its :class:`Replan` replaces the plan during
+            the run (only with the real-time plan clock: τ = t).
+        waits: SLM waits of the first plan (see :func:`plan_steps`).
+        plan_treads: the treads the planner plans on (default the scene's; a baseline that
+            does not know of the cracks plans on treads without them).
     """
 
     def __init__(
@@ -292,14 +341,23 @@ class ScenarioDriver:
         touchdown_gate: bool = True,
         regularise_yaw: bool = True,
         stop_height: float | None = STOP_COM_HEIGHT,
+        hook: StepHook | None = None,
+        waits: Mapping[int, float] | None = None,
+        plan_treads: Sequence[Tread] | None = None,
     ) -> None:
         self.scene = scene
         self.commands = tuple(commands)
         self.grid = grid or KeyframeGrid(3)
         self.params = params or PlannerParams(com_height=WALK_COM_HEIGHT)
-        self.plan = plan_steps(self.commands, scene.scenario.treads, self.grid, self.params)
+        self.plan_treads = tuple(plan_treads or scene.scenario.treads)
+        self.waits = dict(waits or {})
+        self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
+                               self.waits)
+        self.stop_height = stop_height
         self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
                              else None)
+        self.hook = hook
+        self._blend: tuple[Plan, float] | None = None
         self.model = scene.model
         self.controller = WholeBodyController(self.model, ROBOT_PREFIX, gains or WALK_GAINS,
                                               obstacles=scene_obstacles(scene))
@@ -313,6 +371,12 @@ class ScenarioDriver:
                                          | {c.t1 for c in self.plan.contact_schedule}))
         self.standing_height = self._standing_height()
         self._pelvis_stop = False
+        self.violations: list[Violation] = []
+        self.records: list[StepRecord] = []
+        self.last_reference: Reference | None = None
+        self.last_info: ControlInfo | None = None
+        self.last_com_velocity: np.ndarray | None = None
+        self.last_contacts: ContactState | None = None
 
     def __repr__(self) -> str:
         return f"ScenarioDriver({self.scene.scenario.name!r}, {self.plan!r})"
@@ -361,9 +425,14 @@ class ScenarioDriver:
         self._stop_pelvis(0.0, 0)
         idx = ctl.index
         dt = float(m.opt.timestep)
-        horizon = duration if duration is not None else 1.5 * plan.t_end + settle
-        n_max = int(round(horizon / dt))
+        def n_limit() -> int:
+            horizon = duration if duration is not None else 1.5 * self.plan.t_end + settle
+            return int(round(horizon / dt))
+
+        n_max = n_limit()
+        replans: list[tuple[float, str]] = []
         clock = self.make_clock(plan)
+        self.clock = clock
         gate = TouchdownGate()
         touching = (True, True)
         reader = ContactReader(m, idx)
@@ -373,8 +442,10 @@ class ScenarioDriver:
         sensor = TerrainSensor(m)
         humans = self.scene.human_driver()
         sole_sites = idx.sole_sites
+        # live views for readers (recorders) during the run; monitors only append
         violations: list[Violation] = []
         records: list[StepRecord] = []
+        self.violations, self.records = violations, records
         err2 = 0.0
         err_max = 0.0
         ticks = 0
@@ -383,8 +454,17 @@ class ScenarioDriver:
         tau = 0.0
         settled = 0.0
         t_wall = time.perf_counter()
-        for _ in range(n_max):
+        i = 0
+        while i < n_max:
+            i += 1
             tau = clock.time
+            if self.hook is not None:
+                new_plan = self.hook.update(self.plan.sample(tau).k, d, tau, self.plan)
+                if new_plan is not None:
+                    self._replan(new_plan, tau)
+                    replans.append((float(d.time), new_plan.reason))
+                    plan = self.plan
+                    n_max = n_limit()
             ref = self._sample(tau)
             k = ref.k
             if tracker is None or k != tracker.k:
@@ -402,6 +482,7 @@ class ScenarioDriver:
             self._stop_pelvis(tau, k)
             info = ctl.step(d)
             com_vel = ctl.kin.com_velocity()
+            self.last_reference, self.last_info, self.last_com_velocity = ref, info, com_vel
             humans.update(d, float(d.xpos[idx.root_body][0]))
             mujoco.mj_step(m, d)
             ticks += 1
@@ -410,6 +491,7 @@ class ScenarioDriver:
             err_max = max(err_max, e)
             clock.advance(dt, info.com, com_vel, ref)
             contacts = reader.read(d)
+            self.last_contacts = contacts
             touching = (FOOT_BODIES[0] in contacts.limbs, FOOT_BODIES[1] in contacts.limbs)
             step_k = k if tracker is not None else len(plan.steps)
             new = fall.observe(step_k, float(d.time), d, contacts)
@@ -423,7 +505,7 @@ class ScenarioDriver:
                 fell = True
                 if stop_on_fall:
                     break
-            if duration is None and tau >= plan.t_end:
+            if duration is None and tau >= self.plan.t_end:
                 settled += dt
                 if settled >= settle:
                     break
@@ -439,7 +521,24 @@ class ScenarioDriver:
             violations=tuple(violations), com_rms=math.sqrt(err2 / max(ticks, 1)),
             com_max=err_max, qp_failures=ctl.qp_failures, ik_failures=ctl.ik.failures,
             sim_s=ticks * dt, wall_s=wall, plan_t_end=plan.t_end, plan_time=tau, fell=fell,
+            replans=tuple(replans),
         )
+
+    def _replan(self, replan: Replan, tau: float) -> None:
+        """Replace the plan by one for ``replan``'s commands; the references blend from the
+        old plan into the new one over :data:`BLEND_S` from plan time τ."""
+        if not isinstance(self.clock, RealTimeClock):
+            raise TypeError("replanning needs the real-time plan clock")
+        old = self.plan
+        self.commands = tuple(replan.commands)
+        self.waits = dict(replan.waits)
+        self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
+                               self.waits)
+        if self.stop_height is not None:
+            self.stop_posture = StopPosture(self.plan, self.stop_height)
+        self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
+                                         | {c.t1 for c in self.plan.contact_schedule}))
+        self._blend = (old, tau)
 
     def _stop_pelvis(self, tau: float, k: int) -> None:
         """Level the pelvis firmly from the closing swing of the final stop on
@@ -457,6 +556,13 @@ class ScenarioDriver:
 
     def _sample(self, tau: float) -> Reference:
         ref = self.plan.sample(tau)
+        if self._blend is not None:
+            old, t0 = self._blend
+            w = (tau - t0) / BLEND_S
+            if w >= 1.0:
+                self._blend = None
+            else:
+                ref = _blend(old.sample(tau), ref, min_jerk(max(w, 0.0))[0])
         return ref if self.stop_posture is None else self.stop_posture.shape(ref)
 
     def _gate(self, gate: TouchdownGate, ref: Reference, support: SupportSet,

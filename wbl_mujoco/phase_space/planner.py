@@ -14,7 +14,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -58,8 +58,9 @@ def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
 
 
 def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
-            p: PlannerParams) -> tuple[Layout, list[float], dict[int, tuple[float, float]],
-                                       tuple[float, float]]:
+            p: PlannerParams, waits: Mapping[int, float] | None = None
+            ) -> tuple[Layout, list[float], dict[int, tuple[float, float]],
+                       tuple[float, float]]:
     c0 = commands[0].from_tread
     X = plan_footholds(commands, treads, grid, p)
     x0 = X[0]
@@ -75,8 +76,11 @@ def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyf
             gap = treads[c.from_tread + 1]
             handles[c.k] = (gap.x_center, treads[c.from_tread].height + p.handle_height)
         elif c.p is Mode.SLM:
-            nxt = treads[c.to_tread + 1] if c.to_tread + 1 < len(treads) else None
-            wait = (nxt.human_s or 0.0) if nxt is not None else 0.0
+            if waits is not None and c.k in waits:
+                wait = waits[c.k]
+            else:
+                nxt = treads[c.to_tread + 1] if c.to_tread + 1 < len(treads) else None
+                wait = (nxt.human_s or 0.0) if nxt is not None else 0.0
             hold[c.k] = 2 * p.settle_s + p.close_s + wait + p.human_margin_s
     rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
     x_rest0 = x0 - p.launch_fraction * (x0 - rear)
@@ -130,12 +134,19 @@ def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
 
 
 def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
-               grid: KeyframeGrid | None = None, params: PlannerParams | None = None) -> Plan:
-    """Plan the steps ``commands`` over ``treads`` (see the module docstring)."""
+               grid: KeyframeGrid | None = None, params: PlannerParams | None = None,
+               waits: Mapping[int, float] | None = None) -> Plan:
+    """Plan the steps ``commands`` over ``treads`` (see the module docstring).
+
+    ``waits`` maps an SLM step k to the time [s] it waits at rest for the way to clear (beyond
+    the settle and closing phases); without an entry the wait is the announced ``human_s`` of
+    the tread ahead (a plan made in advance). The closed loop passes its own: the stop ends when
+    the sensor sees the tread clear, not at a time written in the scenario.
+    """
     grid = grid or KeyframeGrid()
     p = params or PlannerParams()
     _check(commands, treads)
-    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p)
+    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p, waits)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
     omega = [w0] * K

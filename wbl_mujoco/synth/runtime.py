@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Mapping
 
 from wbl_mujoco.exceptions import AssumptionViolated, WblError
@@ -43,6 +44,16 @@ class Strategy:
     def state(self) -> State | None:
         """The current automaton state (None before the first reaction)."""
         return None if self._state is None else self.automaton.states[self._state]
+
+    @property
+    def state_index(self) -> int | None:
+        """Index of the current state in ``automaton.states`` (None before the first reaction)."""
+        return self._state
+
+    def fork(self) -> Strategy:
+        """An independent stepper in the same state (the machine itself is shared)."""
+        other = copy.copy(self)
+        return other
 
     def reset(self) -> None:
         self._state = None

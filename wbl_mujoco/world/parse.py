@@ -43,8 +43,9 @@ def fail(source: str, where: str, clause: str, message: str) -> ScenarioError:
     return ScenarioError(f"{source}: {where}: {clause}: {message}")
 
 
-def load_scenario(path: str | Path, levels: int = 3) -> Scenario:
-    """Read and validate the scenario file at ``path`` for an N = ``levels`` keyframe grid."""
+def load_scenario(path: str | Path, levels: int = 3, seed: int | None = None) -> Scenario:
+    """Read and validate the scenario file at ``path`` for an N = ``levels`` keyframe grid;
+    ``seed`` replaces the file's seed (it draws a ``[random]`` file's sequence)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -53,13 +54,15 @@ def load_scenario(path: str | Path, levels: int = 3) -> Scenario:
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{p}: file: cannot read: {exc}") from None
     default_name = p.stem
-    return parse_scenario(text, str(p), levels=levels, default_name=default_name)
+    return parse_scenario(text, str(p), levels=levels, default_name=default_name, seed=seed)
 
 
 def parse_scenario(
-    text: str, source: str = "<string>", levels: int = 3, default_name: str = "scenario"
+    text: str, source: str = "<string>", levels: int = 3, default_name: str = "scenario",
+    seed: int | None = None,
 ) -> Scenario:
-    """Parse and validate scenario TOML ``text``; ``source`` names it in errors."""
+    """Parse and validate scenario TOML ``text``; ``source`` names it in errors; ``seed``
+    replaces the file's ``seed``."""
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -68,7 +71,7 @@ def parse_scenario(
     _check_keys(source, "file", doc, TOP_KEYS)
     name = _get(source, "name", doc, "name", str, default_name)
     description = _get(source, "description", doc, "description", str, "")
-    seed = _get(source, "seed", doc, "seed", int, 0)
+    seed = _get(source, "seed", doc, "seed", int, 0) if seed is None else seed
     if seed < 0:
         raise fail(source, "seed", "range", f"seed must be >= 0, got {seed}")
     world = _get(source, "world", doc, "world", dict, {})
