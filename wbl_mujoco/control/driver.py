@@ -510,7 +510,7 @@ class ScenarioDriver:
                 if settled >= settle:
                     break
         wall = time.perf_counter() - t_wall
-        if tracker is not None and not fell:
+        if tracker is not None:  # a step cut short by a fall is judged as far as it went
             records.append(self._close(tracker, d, relation, violations))
         if not fell:
             sole_x = [float(d.site_xpos[s][0]) for s in sole_sites]

@@ -1,0 +1,191 @@
+"""``wbl run`` and ``wbl bench``: bad input (one line, exit 2, no output files) and the CI gate
+(short closed-loop runs through the command line, marker ``sim``).
+
+The gate runs one short scenario per event kind with the synthesized automaton. Those the
+controller cannot do yet are xfails carrying the measured failure (not strict: an XPASS shows
+in the report when the controller learns them).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from wbl_mujoco.cli import main
+from wbl_mujoco.record.mcap_log import read_log
+from wbl_mujoco.spec.gr1c import write_gr1c
+from wbl_mujoco.spec.wbl import wbl_spec
+
+ROOT = Path(__file__).resolve().parent.parent
+GATE = ROOT / "tests" / "gate"
+SCENARIOS = ROOT / "scenarios"
+BAD = ROOT / "tests" / "bad_scenarios"
+
+
+def _outputs(tmp_path: Path) -> list[str]:
+    return ["--mcap", str(tmp_path / "run.mcap"), "--video", str(tmp_path / "run.mp4"),
+            "--json", str(tmp_path / "run.json")]
+
+
+def _one_line_exit_2(argv: list[str], capsys, *needles: str) -> str:
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    for n in needles:
+        assert n in err, err
+    return err
+
+
+def _no_files(tmp_path: Path) -> None:
+    assert sorted(p.name for p in tmp_path.iterdir() if p.is_file()
+                  and not p.name.endswith((".spc", ".json.in"))) == []
+
+
+def test_missing_file(tmp_path, capsys) -> None:
+    missing = tmp_path / "nope.toml"
+    _one_line_exit_2(["run", str(missing), *_outputs(tmp_path)], capsys, "nope.toml",
+                     "no such file")
+    _no_files(tmp_path)
+
+
+def test_malformed_toml(tmp_path, capsys) -> None:
+    _one_line_exit_2(["run", str(BAD / "malformed.toml"), *_outputs(tmp_path)], capsys,
+                     "malformed.toml", "toml")
+    _no_files(tmp_path)
+
+
+@pytest.mark.parametrize("name,clause", [("two_huge_in_a_row", "S0"),
+                                         ("step_length_jump", "S5"),
+                                         ("human_first_step", "env_init")])
+def test_inadmissible_sequence(name, clause, tmp_path, capsys) -> None:
+    _one_line_exit_2(["run", str(BAD / f"{name}.toml"), *_outputs(tmp_path)], capsys,
+                     f"{name}.toml", clause)
+    _no_files(tmp_path)
+
+
+def test_unrealizable_spec(tmp_path, capsys) -> None:
+    spc = tmp_path / "sys_keyframes.spc"  # the WBL spec with q owned by the system
+    spc.write_text(write_gr1c(wbl_spec(3, "sys")))
+    _one_line_exit_2(["run", str(GATE / "flat.toml"), "--spec", str(spc), *_outputs(tmp_path)],
+                     capsys, "unrealizable")
+    _no_files(tmp_path)
+
+
+def test_spec_without_robot_variables(tmp_path, capsys) -> None:
+    spc = tmp_path / "toy.spc"
+    spc.write_text("ENV: x;\nSYS: y;\nENVINIT: x;\nSYSINIT: y;\n"
+                   "SYSTRANS: [](y');\nENVGOAL: []<>x;\nSYSGOAL: []<>y;\n")
+    _one_line_exit_2(["run", str(GATE / "flat.toml"), "--spec", str(spc)], capsys,
+                     "needs the variables e, q, s, p")
+
+
+def test_malformed_automaton(tmp_path, capsys) -> None:
+    bad = tmp_path / "automaton.json"
+    bad.write_text("{not json")
+    _one_line_exit_2(["run", str(GATE / "flat.toml"), "--automaton", str(bad)], capsys,
+                     "automaton.json")
+
+
+def test_unwritable_mcap(tmp_path, capsys) -> None:
+    target = tmp_path / "missing_folder" / "run.mcap"
+    _one_line_exit_2(["run", str(GATE / "flat.toml"), "--mcap", str(target)], capsys,
+                     "--mcap", "does not exist")
+    assert not target.parent.exists()
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):  # root ignores the mode bits
+            pytest.skip("running as root: folder permissions are not enforced")
+        _one_line_exit_2(["run", str(GATE / "flat.toml"), "--mcap", str(locked / "r.mcap")],
+                         capsys, "not writable")
+        assert list(locked.iterdir()) == []
+    finally:
+        locked.chmod(0o700)
+
+
+def test_bench_bad_planner(capsys) -> None:
+    _one_line_exit_2(["bench", str(GATE / "flat.toml"), "--planners", "automaton,magic"],
+                     capsys, "magic")
+
+
+# -- the CI gate: closed-loop runs through the command line -------------------------------------
+
+@pytest.mark.sim
+def test_gate_flat_passes_and_logs(tmp_path, capsys) -> None:
+    mcap = tmp_path / "flat.mcap"
+    report = tmp_path / "flat.json"
+    assert main(["run", str(GATE / "flat.toml"), "--quiet", "--mcap", str(mcap),
+                 "--json", str(report)]) == 0, capsys.readouterr().out
+    data = json.loads(report.read_text())
+    assert data["passed"] and data["violations"] == [] and data["qp_failures"] == 0
+    assert [s["e"] for s in data["steps"]] == ["mu"] * 4
+    topics = {}
+    for topic, _, msg in read_log(mcap):
+        topics.setdefault(topic, []).append(msg)
+    assert [m["k"] for m in topics["/automaton"]] == [0, 1, 2, 3]
+    assert all(m["state"] >= 0 for m in topics["/automaton"])  # automaton states logged
+    assert len(topics["/keyframe"]) == 4 and "/monitor" not in topics
+    assert len(topics["/com"]) > 100 and len(topics["/tf"]) > 100
+    out = tmp_path / "plots"
+    assert main(["plot", str(mcap), "--out", str(out)]) == 0
+    assert (out / "fig6_portrait.png").stat().st_size > 0
+    assert (out / "fig7_timeline.png").stat().st_size > 0
+
+
+@pytest.mark.sim
+def test_open_loop_on_stair_crack_fails_in_relation_or_gap(tmp_path, capsys) -> None:
+    report = tmp_path / "ol.json"
+    code = main(["run", str(SCENARIOS / "stair_crack.toml"), "--planner", "open-loop",
+                 "--quiet", "--json", str(report)])
+    assert code == 1
+    data = json.loads(report.read_text())
+    named = {(v["monitor"], v["clause"]) for v in data["violations"]}
+    assert ("relation", "sensing") in named or ("contact", "gap") in named, named
+    # it walked the nominal sequence: a normal step where the automaton swings
+    assert "sc" not in [s["e"] for s in data["steps"]]
+
+
+@pytest.mark.sim
+def test_bench_runs_baselines_in_parallel(tmp_path, capsys) -> None:
+    out = tmp_path / "bench.json"
+    code = main(["bench", str(GATE / "flat.toml"), "--planners", "automaton,open-loop",
+                 "--workers", "2", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code == 0, text
+    data = json.loads(out.read_text())
+    assert data["totals"]["automaton"]["passed"] == 1
+    assert {r["planner"] for r in data["runs"]} == {"automaton", "open-loop"}
+    assert "automaton  1/1 passed" in text
+
+
+@pytest.mark.sim
+@pytest.mark.xfail(strict=False, reason=(
+    "mid-run stop (#5): the executive senses the human during step 1 (t = 1.68 s) and replans "
+    "a stop on tread 2 (e=ha, s=ld_ah); the robot tips over (torso 30 deg) at t = 3.4 s in "
+    "the stop; the same stop planned in advance tips in step 1 at 1.33 s"))
+def test_gate_human_stop_and_relaunch(tmp_path) -> None:
+    report = tmp_path / "h.json"
+    assert main(["run", str(GATE / "human_flat.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    assert [s["e"] for s in data["steps"]].count("ha") == 1
+
+
+@pytest.mark.sim
+@pytest.mark.xfail(strict=False, reason=(
+    "swing in the closed loop (#5): the driver has no PM mode yet (the handle swing of "
+    "control/handle_swing.py runs on its own, tests/test_control_grasp.py); at the swing step "
+    "an arm touches the world and the robot falls at t = 2.3 s"))
+def test_gate_crack_swing() -> None:
+    assert main(["run", str(SCENARIOS / "stair_crack.toml"), "--quiet"]) == 0
+
+
+@pytest.mark.sim
+@pytest.mark.xfail(strict=False, reason=(
+    "stairs (#5): stairs_moderate tips over in step 1 (see tests/test_control_walk.py)"))
+def test_gate_stairs() -> None:
+    assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet"]) == 0

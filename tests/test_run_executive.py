@@ -1,0 +1,127 @@
+"""The executive's parts without physics: perception chains, deciders, baselines."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import mujoco
+import pytest
+
+from wbl_mujoco.monitor.spec_monitor import SpecMonitor
+from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, plan_steps
+from wbl_mujoco.run.baselines import GREEDY_TABLE, nominal_world, open_loop_commands
+from wbl_mujoco.run.closed_loop import make_strategy
+from wbl_mujoco.run.deciders import AutomatonDecider, RuleDecider
+from wbl_mujoco.run.executive import OPEN_WAIT_S, Executive
+from wbl_mujoco.run.perception import KeyframeRule, sense_ahead, tread_at
+from wbl_mujoco.run.trace import DiscreteStep
+from wbl_mujoco.spec.vocabulary import EnvAction, Mode, SysAction
+from wbl_mujoco.spec.wbl import wbl_spec
+from wbl_mujoco.world.human import HumanScript
+from wbl_mujoco.world.parse import load_scenario
+from wbl_mujoco.world.scene import build_scene
+from wbl_mujoco.world.sensing import TerrainSensor
+from wbl_mujoco.world.steps import intended_steps
+
+ROOT = Path(__file__).resolve().parent.parent
+GRID = KeyframeGrid(3)
+SPEC = wbl_spec(3, "env")
+SHIPPED = ["flat_walk", "stairs_moderate", "stairs_huge", "stair_crack", "human_appears",
+           "paper_fig6", "paper_fig7"]
+
+
+def _moves(steps) -> list[tuple[str, str, int, int]]:
+    return [(s.e.value, s.q.name, s.from_tread, s.to_tread) for s in steps]
+
+
+def _data(scene, humans_standing: bool) -> mujoco.MjData:
+    d = mujoco.MjData(scene.model)
+    scene.reset(d)
+    if humans_standing:
+        for h in scene.humans:
+            pose = HumanScript(h).standing_pose()
+            d.mocap_pos[scene.mocap_id(h)] = pose.pos
+            d.mocap_quat[scene.mocap_id(h)] = pose.quat
+    mujoco.mj_forward(scene.model, d)
+    return d
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_sensing_ahead_sees_the_scenario(name) -> None:
+    """From the start tread the chained sensor finds the scenario's moves: with the humans
+    waiting aside, the terrain's (no stops); with them standing on their treads, all of them."""
+    sc = load_scenario(ROOT / "scenarios" / f"{name}.toml")
+    scene = build_scene(sc)
+    sensor = TerrainSensor(scene.model)
+    no_humans = dataclasses.replace(sc, treads=tuple(dataclasses.replace(t, human_s=None)
+                                                     for t in sc.treads))
+    d = _data(scene, humans_standing=False)
+    got = sense_ahead(sensor, d, sc.treads, 0, KeyframeRule(GRID))
+    assert _moves(got) == _moves(intended_steps(no_humans, GRID))
+    d = _data(scene, humans_standing=True)
+    got = sense_ahead(sensor, d, sc.treads, 0, KeyframeRule(GRID))
+    assert _moves(got) == _moves(intended_steps(sc, GRID))
+
+
+def test_tread_at() -> None:
+    sc = load_scenario(ROOT / "scenarios" / "flat_walk.toml")
+    t = sc.treads[3]
+    assert tread_at(sc.treads, t.x_center) == 3
+    assert tread_at(sc.treads, sc.treads[-1].x_end + 1.0) is None
+
+
+def test_executive_start_predicts_the_automatons_answers() -> None:
+    sc = load_scenario(ROOT / "scenarios" / "stair_crack.toml")
+    scene = build_scene(sc)
+    strategy = make_strategy(None, SPEC)
+    ex = Executive(scene, AutomatonDecider(strategy), GRID, PlannerParams())
+    cmds = ex.start(_data(scene, humans_standing=False))
+    assert [c.e for c in cmds][2] is EnvAction.SC
+    assert cmds[2].s is SysAction.LN_AF and cmds[2].p is Mode.PM
+    assert strategy.state_index is None  # predictions run on a fork: nothing committed
+    assert ex.decisions == []
+
+
+def test_executive_opens_the_wait_of_a_predicted_stop() -> None:
+    sc = load_scenario(ROOT / "scenarios" / "human_appears.toml")
+    scene = build_scene(sc)
+    ex = Executive(scene, AutomatonDecider(make_strategy(None, SPEC)), GRID, PlannerParams())
+    cmds = ex.start(_data(scene, humans_standing=True))
+    stops = [c.k for c in cmds if c.p is Mode.SLM]
+    assert stops and ex.waits == {k: OPEN_WAIT_S for k in stops}
+
+
+def test_strategy_fork_is_independent() -> None:
+    strategy = make_strategy(None, SPEC)
+    decider = AutomatonDecider(strategy)
+    steps = intended_steps(load_scenario(ROOT / "scenarios" / "paper_fig6.toml"), GRID)
+    decider.react(steps[0].e, steps[0].q)
+    fork = decider.fork()
+    state = decider.state
+    for st in steps[1:5]:
+        fork.react(st.e, st.q)
+    assert decider.state == state and fork.state != state
+
+
+def test_greedy_breaks_s1_on_a_huge_rise_and_the_automaton_does_not() -> None:
+    steps = intended_steps(load_scenario(ROOT / "scenarios" / "stairs_huge.toml"), GRID)
+    for decider, broken in ((RuleDecider("greedy", GREEDY_TABLE), True),
+                            (AutomatonDecider(make_strategy(None, SPEC)), False)):
+        mon = SpecMonitor(SPEC)
+        labels = []
+        for st in steps:
+            s, p = decider.react(st.e, st.q)
+            labels += [v.clause for v in mon.observe(st.k, DiscreteStep(st.k, st.e, st.q, s,
+                                                                        p).valuation())]
+        assert ("S1" in labels) is broken, (decider, labels)
+
+
+def test_open_loop_plans_a_step_onto_the_crack() -> None:
+    sc = load_scenario(ROOT / "scenarios" / "stair_crack.toml")
+    cmds = open_loop_commands(sc, GRID)
+    crack = next(i for i, t in enumerate(sc.treads) if t.crack)
+    assert EnvAction.SC not in [c.e for c in cmds]
+    assert crack in [c.to_tread for c in cmds]
+    plan = plan_steps(cmds, nominal_world(sc).treads, GRID, PlannerParams())
+    assert len(plan.steps) == len(cmds)
