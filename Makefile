@@ -15,8 +15,14 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)
 
+# the main job: synthesize the planner, run paper_fig6 in closed loop with video and log, plot
+# Figs. 6 and 7 from the log (also after a failed run), exit with the run's status
 run: $(STAMP)
-	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/wbl synth --out runs/synth
+	$(BIN)/wbl synth --out runs/synth
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(BIN)/wbl run scenarios/paper_fig6.toml \
+		--automaton runs/synth/automaton.json --video runs/fig6.mp4 --mcap runs/fig6.mcap \
+		--json runs/fig6.json; status=$$?; \
+	$(BIN)/wbl plot runs/fig6.mcap --out runs/plots; exit $$status
 
 test: $(STAMP)
 	$(BIN)/ruff check wbl_mujoco tests scripts

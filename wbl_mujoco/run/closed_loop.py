@@ -359,8 +359,11 @@ def run_scenario(
     try:
         driver = ScenarioDriver(scene, commands, grid, params, hook=executive, waits=waits,
                                 plan_treads=plan_treads)
-    except PlanError as exc:
-        raise WblError(f"{scenario.source}: cannot plan the steps: {exc}") from None
+    except PlanError as exc:  # a valid scenario the planner cannot plan: its failure, exit 1
+        v = Violation("planner", "plan", Kind.GUARANTEE, 0, 0.0, {},
+                      f"cannot plan the first {len(commands)} steps: {exc}")
+        return RunReport(scenario.name, planner, (), (v,), False, False, 0, math.nan,
+                         math.nan, 0.0, 0.0, math.nan, math.nan)
 
     log = McapLog(mcap) if mcap is not None else None
     rec = None

@@ -45,6 +45,15 @@ bounds the plan."""
 HOLD_SENSE_S = 0.1
 """Sensing period [s] while a stop holds."""
 
+HORIZON_MOVES = 6
+"""Moves sensed and planned beyond the current step (a receding horizon, about 3.5 m of
+staircase: what a head-mounted depth sensor sees). The planner needs at least the next move
+(step k ends in the contact switch into step k+1); measured on paper_fig6, a horizon of 3 or
+more leaves the plan of the current normal step unchanged when a move enters the horizon
+(differences of centimetres remain next to stops and swings, which the blend of
+:data:`~wbl_mujoco.control.driver.BLEND_S` absorbs). A longer horizon only costs planning time
+and carries planner failures from far ahead into the present."""
+
 LOOK_AHEAD_S = 0.1
 """Period [s] of sensing the moves ahead within a step (a human stepping in is seen as soon
 as it is over a tread ahead, not only at the next step boundary)."""
@@ -121,7 +130,8 @@ class Executive:
         cur = self._stance_tread(data)
         if cur is None:
             return ()
-        moves = sense_ahead(self.sensor, data, self.treads, cur, self.rule)
+        moves = sense_ahead(self.sensor, data, self.treads, cur, self.rule,
+                            max_moves=HORIZON_MOVES + 1)
         self.commands = tuple(self._commands(moves, 0, self.decider.fork()))
         self._open_waits()
         return self.commands
@@ -180,7 +190,7 @@ class Executive:
         assert self._committed is not None
         move, rule = self._committed
         ahead = sense_ahead(self.sensor, data, self.treads, move.from_tread, rule,
-                            first=move)[1:]
+                            first=move, max_moves=HORIZON_MOVES + 1)[1:]
         new = self.commands[:k + 1] + tuple(self._commands(ahead, k + 1, self.decider.fork()))
         if new == self.commands:
             return None

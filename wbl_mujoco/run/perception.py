@@ -117,7 +117,8 @@ def sense_ahead(sensor: TerrainSensor, data: mujoco.MjData, treads: Sequence[Tre
     """Moves from ``from_tread`` on as far as the sensor sees (``rule`` is advanced on a copy).
 
     ``first``, when given, is the move already decided for the first step; the chain then
-    continues from its end. A stop move is followed by the step onto the human's tread as the
+    continues from its end. At most ``max_moves`` moves, and more while the last one is a swing
+    or a stop. A stop move is followed by the step onto the human's tread as the
     terrain asks for it (the human is expected to leave: assumption S4, GF !ha).
     """
     rule = rule.copy()
@@ -137,7 +138,9 @@ def sense_ahead(sensor: TerrainSensor, data: mujoco.MjData, treads: Sequence[Tre
             out.append(move)
             rule.advance(move.e, move.q)
             cur = move.to_tread
-    while len(out) < max_moves:
+    # a swing or a stop is never the last move planned: the planner ends a plan on a normal
+    # step (a swing needs the step after its landing, a stop the relaunch)
+    while len(out) < max_moves or (out and out[-1].e in (EnvAction.SC, EnvAction.HA)):
         sensed = sensor.sense(data, treads[cur].x_center, treads[cur].height)
         if sensed is None:
             break
