@@ -263,9 +263,11 @@ def test_flat_walk_is_periodic() -> None:
 
 
 def test_bad_commands_raise_one_clear_error(treads) -> None:
-    with pytest.raises(PlanError, match=r"step 0 \(e=hu, q=q0_1, s=lh_an, p=PIPM\): s=lh_an "
-                                        r"is not allowed for e=hu"):
-        StepCommand(0, E.HU, Keyframe(0, 1), SysAction.LH_AN, Mode.PIPM, 0, 1)
+    with pytest.raises(PlanError, match=r"step 0 \(e=mu, q=q0_1, s=ln_af, p=PM\): a mu step "
+                                        r"cannot be planned in mode PM"):
+        StepCommand(0, E.MU, Keyframe(0, 1), SysAction.LN_AF, Mode.PM, 0, 1)
+    # S1 (the arm on a huge rise) is the spec monitor's to judge, not the planner's
+    StepCommand(0, E.HU, Keyframe(0, 1), SysAction.LH_AN, Mode.PIPM, 0, 1)
     with pytest.raises(PlanError, match="a ha step spans 0 tread"):
         cmd(0, E.HA, STOP, 0, 1)
     tr = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, True, None),

@@ -15,7 +15,6 @@ from typing import Protocol
 
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.spec.vocabulary import (
-    ALLOWED_ACTIONS,
     MODE_OF_ACTION,
     EnvAction,
     Keyframe,
@@ -38,8 +37,11 @@ DEFAULT_ACTION: MappingProxyType[EnvAction, SysAction] = MappingProxyType({
 class StepCommand:
     """One discrete step (e_k, q_k, s_k, p_k) with the treads it goes from and to.
 
-    Raises PlanError when s is not allowed for e (clauses S1-S3), p is not the mode of s,
-    q does not match e (S6, S7), or the treads do not fit the kind of step.
+    Raises PlanError when the step cannot be planned: p is not the mode of s, the kind of
+    motion does not fit e (a swing exactly over a crack, a stop exactly for a human: PM iff
+    e = sc, SLM iff e = ha), q does not match e (S6, S7), or the treads do not fit the kind of
+    step. Which contact action the spec allows for e (S1: the arm on a huge rise) is not
+    checked here: a baseline may break it, and the spec monitor is the judge.
     """
 
     k: int
@@ -52,8 +54,10 @@ class StepCommand:
 
     def __post_init__(self) -> None:
         where = f"step {self.k} (e={self.e}, q={self.q}, s={self.s}, p={self.p})"
-        if self.s not in ALLOWED_ACTIONS[self.e]:
-            raise PlanError(f"{where}: s={self.s} is not allowed for e={self.e}")
+        if (self.p is Mode.PM) != (self.e is EnvAction.SC) or \
+                (self.p is Mode.SLM) != (self.e is EnvAction.HA):
+            raise PlanError(f"{where}: a {self.e} step cannot be planned in mode {self.p} "
+                            "(PM exactly over a crack, SLM exactly for a human)")
         if MODE_OF_ACTION[self.s] is not self.p:
             raise PlanError(f"{where}: the mode of s={self.s} is {MODE_OF_ACTION[self.s]}")
         if (self.e is EnvAction.SC) != (self.q.special == "swing"):
