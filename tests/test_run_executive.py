@@ -125,3 +125,57 @@ def test_open_loop_plans_a_step_onto_the_crack() -> None:
     assert crack in [c.to_tread for c in cmds]
     plan = plan_steps(cmds, nominal_world(sc).treads, GRID, PlannerParams())
     assert len(plan.steps) == len(cmds)
+
+
+def _place_robot(scene, d: mujoco.MjData, tread: int) -> None:
+    t = scene.scenario.treads[tread]
+    home = mujoco.MjData(scene.model)
+    scene.reset(home)
+    d.qpos[:3] = home.qpos[:3]
+    d.qpos[0] = t.x_center
+    d.qpos[2] += t.height
+    mujoco.mj_forward(scene.model, d)
+
+
+def _set_humans(scene, d: mujoco.MjData, standing: bool) -> None:
+    for h in scene.humans:
+        script = HumanScript(h)
+        pose = script.standing_pose() if standing else script.update(-1e9, 0.0)
+        d.mocap_pos[scene.mocap_id(h)] = pose.pos
+        d.mocap_quat[scene.mocap_id(h)] = pose.quat
+    mujoco.mj_forward(scene.model, d)
+
+
+def test_the_stop_ends_when_the_tread_is_seen_clear() -> None:
+    """Walk the executive's boundaries up to the stop (robot placed on each step's tread; no
+    physics), then hold: while the human stands the wait stays open; once the tread is clear
+    the wait is cut so that the relaunch comes human_margin_s after the sensing."""
+    sc = load_scenario(ROOT / "tests" / "gate" / "human_flat.toml")
+    scene = build_scene(sc)
+    params = PlannerParams()
+    ex = Executive(scene, AutomatonDecider(make_strategy(None, SPEC)), GRID, params)
+    d = _data(scene, humans_standing=True)
+    cmds = ex.start(d)
+    k_stop = next(c.k for c in cmds if c.p is Mode.SLM)
+    plan = plan_steps(cmds, sc.treads, GRID, params, ex.waits)
+    for k in range(k_stop + 1):
+        _place_robot(scene, d, cmds[k].from_tread)
+        out = ex.update(k, d, plan.steps[k].t_start, plan)
+        if out is not None:
+            plan = plan_steps(out.commands, sc.treads, GRID, params, out.waits)
+    assert ex.trace[-1].e is EnvAction.HA and ex.trace[-1].p is Mode.SLM
+    hold = next(s for s in plan.segments if s.k == k_stop and s.label == "hold")
+    closed = hold.t0 + 2 * params.settle_s + params.close_s
+    # the human still stands: no release, however long
+    for tau in (closed + 0.05, closed + 1.0, closed + 3.0):
+        assert ex.update(k_stop, d, tau, plan) is None
+    _set_humans(scene, d, standing=False)
+    tau = closed + 3.2
+    out = ex.update(k_stop, d, tau, plan)
+    assert out is not None and out.waits[k_stop] == pytest.approx(tau - closed)
+    new = plan_steps(out.commands, sc.treads, GRID, params, out.waits)
+    hold2 = next(s for s in new.segments if s.k == k_stop and s.label == "hold")
+    assert hold2.t1 == pytest.approx(tau + params.human_margin_s, abs=1e-6)
+    # the plans agree up to now: the replan changes only the future
+    for t in (hold.t0, closed, tau):
+        assert plan.sample(t).com_pos == pytest.approx(new.sample(t).com_pos, abs=1e-9)
