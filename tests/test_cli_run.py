@@ -189,3 +189,36 @@ def test_gate_crack_swing() -> None:
     "stairs (#5): stairs_moderate tips over in step 1 (see tests/test_control_walk.py)"))
 def test_gate_stairs() -> None:
     assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet"]) == 0
+
+
+def test_bench_ray_without_ray_or_cluster_is_one_line(capsys) -> None:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        needle = "`ray` extra"
+    else:  # installed: nothing listens at this address
+        needle = "cannot connect"
+    _one_line_exit_2(["bench", str(GATE / "flat.toml"), "--planners", "automaton",
+                      "--ray", "127.0.0.1:1"], capsys, needle)
+
+
+def test_bench_totals_and_table() -> None:
+    from wbl_mujoco.run.bench import format_table, totals
+
+    rows = [
+        {"label": "a", "planner": "automaton", "passed": True, "fell": False, "violations": [],
+         "guarantee_violations": 0, "real_time_factor": 1.2, "error": None,
+         "monitors_fired": []},
+        {"label": "b", "planner": "automaton", "passed": False, "fell": True,
+         "violations": [{}], "guarantee_violations": 0, "real_time_factor": 0.8,
+         "error": None, "monitors_fired": ["fall"]},
+        {"label": "b", "planner": "greedy", "passed": False, "fell": False,
+         "violations": [{}, {}], "guarantee_violations": 2, "real_time_factor": None,
+         "error": None, "monitors_fired": ["spec", "relation"]},
+    ]
+    t = totals(rows)
+    assert t["automaton"]["runs"] == 2 and t["automaton"]["passed"] == 1
+    assert t["automaton"]["success_rate"] == 0.5 and t["automaton"]["falls"] == 1
+    assert t["greedy"]["guarantee_violations"] == 2 and t["greedy"]["median_rtf"] is None
+    text = format_table(rows)
+    assert "automaton  1/2 passed (50 %)" in text and "spec" in text
