@@ -22,6 +22,10 @@
     forward (-pi: straight up), negative elbow flexes the forearm forward;
   - "roll" about +x: positive moves a left limb outward (left), negative a right limb outward;
   - "yaw" about +z.
+  Ankle pitch range [-1.2, 0.7] rad (negative: dorsiflexion, the shank leaning forward over a
+  flat sole): the walking gait's crouch (CoM 0.73 m, flat soles, no toe-off) needs 1.0-1.05 rad
+  of dorsiflexion in late stance of a 0.6 m step; with -0.9 the pelvis pitched 45-50 deg to
+  make up for it (see WALK_COM_HEIGHT in wbl_mujoco/control/driver.py).
 
   Collision filtering (contype / conaffinity bit masks; MuJoCo collides two geoms when
   (contype1 & conaffinity2) or (contype2 & conaffinity1) is non-zero; parent-child pairs are
@@ -100,7 +104,7 @@
               <geom name="left_shank" class="left_leg" type="capsule" fromto="0 0 -0.05 0 0 -0.34"
                     size="0.045"/>
               <body name="left_ankle_link" pos="0 0 -0.40">
-                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.9 0.7"
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-1.2 0.7"
                        actuatorfrcrange="-150 150" armature="0.03" damping="0.5"/>
                 <inertial pos="0 0 0" mass="0.3" diaginertia="0.0003 0.0003 0.0003"/>
                 <body name="left_foot" pos="0 0 0">
@@ -143,7 +147,7 @@
               <geom name="right_shank" class="right_leg" type="capsule" fromto="0 0 -0.05 0 0 -0.34"
                     size="0.045"/>
               <body name="right_ankle_link" pos="0 0 -0.40">
-                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.9 0.7"
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-1.2 0.7"
                        actuatorfrcrange="-150 150" armature="0.03" damping="0.5"/>
                 <inertial pos="0 0 0" mass="0.3" diaginertia="0.0003 0.0003 0.0003"/>
                 <body name="right_foot" pos="0 0 0">

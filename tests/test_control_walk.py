@@ -8,9 +8,12 @@ checks): FallMonitor (pelvis above 0.6 of standing height, torso tilt < 30 deg),
 length in the step's keyframe cell, contacts realise s_k, mode p_k), GoalMonitor (last tread).
 On top: every swing foot lands on its tread, CoM tracking RMS < 3 cm, zero QP failures.
 
-The runs that cannot meet every assertion yet are xfails carrying the measured numbers (not
-strict: closed-loop runs differ by millimetres between runs, and an XPASS shows in the report).
-test_flat_walk (the full bar, final stop and 1 s hold included) passes.
+test_flat_walk and test_stairs_moderate pass the full bar (final stop and 1 s hold included).
+Measured (single-threaded BLAS, as the test session runs): flat_walk apex 0.600-0.640 m/s
+(cell [0.5, 0.7]), CoM RMS 0.66 cm, torso tilt <= 11 deg; stairs_moderate apex 0.59-0.66
+m/s, step lengths within 4 mm of the plan, landings within 2 mm of their treads' height, CoM
+RMS 0.82 cm, torso tilt <= 11 deg, no QP failure (the gains and the -1.2 rad ankle range:
+see WALK_GAINS and WALK_COM_HEIGHT in wbl_mujoco/control/driver.py).
 """
 
 from __future__ import annotations
@@ -69,16 +72,9 @@ def test_flat_walk() -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "step 0 (+0.05 m) walks in its cell (apex 0.586 m/s, length 0.598 m, landing 3 mm above "
-    "its tread); the torso passes 30 deg at t = 1.42 s in step 1 (+0.08 m); one QP failure "
-    "(double support, t = 0.70 s) in some runs. With CoM kd 50-55 (flat_walk's step-1 apex "
-    "then 0.70 m/s, at its cell edge) 3-4 steps walk, apex 0.72-0.73 m/s in step 1 (cell "
-    "[0.5, 0.7]), an arm touches the rail at 2.15 s, the torso tips in step 3 or 4. At a 0.76 "
-    "m CoM height (kd 50) all 8 steps and the stop walk without a fall, but the apex is "
-    "0.76-0.98 m/s and the arms touch the rail in steps 3-8. The CoM runs 2-4 cm above its "
-    "reference in single support (the stance ankle at its -0.9 rad limit) and 2 cm ahead"))
 def test_stairs_moderate() -> None:
+    """Up three rises (+0.05, +0.08, +0.06 m), a landing, down three drops with 0.7 m steps,
+    the final stop and its 1 s hold, with the full bar of test_flat_walk."""
     result, driver = drive("stairs_moderate")
     assert_walked(result, driver)
 

@@ -102,7 +102,9 @@ class WholeBodyController:
         self.state_map = StateMap.from_index(self.index)
         self.robot = robot or build_pinocchio_model()
         self.kin = RobotKinematics(self.robot.model)
-        self.ik = ReferenceIK(solver=ik_solver, obstacles=obstacles)
+        self.ik = ReferenceIK(solver=ik_solver, obstacles=obstacles,
+                              pelvis_cost=g.ik_pelvis_cost,
+                              obstacle_margin=g.ik_obstacle_margin)
         nv = self.robot.model.nv
         corners = sole_corners(model, self.index)
         self.foot_contacts = tuple(

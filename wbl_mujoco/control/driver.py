@@ -95,29 +95,48 @@ and the robot falls; at 0.73 the whole plan, stop included, walks (the robot the
 backwards in the final hold with the knees at 1.35 rad, which :class:`StopPosture` (the CoM
 rising to :data:`STOP_COM_HEIGHT` in the closing swing) and the firm pelvis task of the stop
 (:data:`STOP_PELVIS_GAINS`) remove). At 0.76 flat_walk's arm touches the rail in the stop
-before the closing swing; stairs_moderate then walks all 8 steps without a fall (apex too high,
-see tests/test_control_walk.py)."""
+before the closing swing (with the -0.9 rad ankle range of the time).
 
-WALK_GAINS = ControllerGains(com_weight=1000.0, com_kd=60.0, foot_weight=100.0,
+This crouch needs ankle dorsiflexion: with the hip under the CoM and the sole flat, a stance
+leg with the CoM dx ahead of its sole has its shank inclined by atan(dx / z) + acos(L / 0.8)
+(z = 0.73 - 0.077 - 0.05 m hip over ankle, L = sqrt(dx² + z²)): 0.73 rad at dx = 0, 0.89 at
+0.1 m, 1.02 at the launch's lift-off (0.23 m) and 1.05 at a 0.6 m step's switch (0.28 m);
+the stop's rear foot (0.55 m behind) needs 0.95 even at a 0.69 m CoM. With the old -0.9 rad
+ankle range the QP met the CoM reference by pitching the pelvis 45-50 deg forward (waist at its
+-0.4 rad limit, torso 20-27 deg: flat_walk walked at 27 of the 30 deg tilt bar, stairs_moderate
+tipped in step 1). models/humanoid.xml now allows -1.2 rad (measured: -1.0 and -1.1 still
+tip in steps 1-3 or leave step-1 apex at 0.73-0.77 m/s; with -1.2 the pelvis pitch stays at
+10-25 deg, the torso at 4-11 deg). The stance ankle still touches -1.2 rad in late stance
+(100-300 ms per step on flat_walk, up to 470 ms on the 0.7 m descending steps); 0.75 walks
+stairs_moderate but tips flat_walk in step 2, 0.77 lets an arm touch the rail in the stop."""
+
+WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_weight=30.0,
                              torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
-                             pelvis_kd=10.0, joint_limit_horizon=0.1)
+                             pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
+                             ik_obstacle_margin=0.05)
 """Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
-up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Measured on
-flat_walk at 0.80 m: CoM 1000 / foot 100 / torso 2 gives apex 0.60-0.69 m/s but the torso
-is the balance reserve and tips in the stop; torso 10 keeps it upright. The CoM velocity gain
-(kd 60 instead of 20) damps the excess sagittal energy after the launch (apex of step 1 in
-[0.5, 0.7]: 0.79 m/s with kd 20, 0.703 with kd 45; kd 70 tips over in the stop). The soft
+up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10
+keeps the torso upright (with torso 2 it is the balance reserve and tips in the stop). The soft
 pelvis task (weight 3, kp 10, kd 10, level with the torso's heading) restrains the pelvis
-pitch that the dominant CoM task otherwise uses freely (on stairs_moderate the pelvis pitched
-45 deg forward in the launch, the waist pitch at its -0.4 rad limit, the torso then tipping in
-step 1); a level pelvis with kp 100 (weight 5 or 20) falls in steps 0-1. The joint-limit
-horizon 0.1 s (instead of 0.05) softens the joint-limit braking: the stance ankle walks at its
--0.9 rad limit and the waist pitch at -0.4 rad, and with 0.05 or 0.07 s ProxSuite declares
-some of those QPs primal infeasible in some runs (it is not bitwise repeatable there: 0-3
-failures on the same trajectory); with 0.1 s none was seen in 6 runs. Measured on flat_walk
-(kd 50 / 55 / 60 with horizon 0.1): step-1 apex 0.705 / 0.697 / 0.688 m/s, CoM RMS
-2.87 (no pelvis task) / 2.73 / 2.79 cm."""
+pitch that the dominant CoM task otherwise uses freely; a level pelvis with kp 100 (weight 5
+or 20) falls in steps 0-1. The joint-limit horizon 0.1 s (instead of 0.05) softens the
+joint-limit braking (with 0.05 or 0.07 s ProxSuite declared some QPs at the ankle limit primal
+infeasible in some runs).
+
+Issue #5 (stairs_moderate, with the -1.2 rad ankle of :data:`WALK_COM_HEIGHT` and the
+touchdown gate's 0.5 m/s descent): the measured step-1 apex exceeds the plan's 0.6 m/s
+because the CoP (at the stance toe) is spent on the angular momentum of the swing leg (on
+stairs it lifts up to 0.21 m) instead of braking the CoM. The swing foot is the
+subordinate task: foot weight 30 (instead of 100) lets the CoM win that trade, and CoM kp 150,
+kd 70 (instead of 100, 60) hold the CoM on the plan. Measured on stairs_moderate, step-1 apex /
+worst apex / CoM RMS: foot 100, kd 60 0.706-0.75 m/s (outside its cell); foot 100, kd 70
+0.680-0.706 / 0.706 / 1.7 cm; foot 50 0.676 / 0.676 / 1.30 cm; foot 30 0.664 / 0.664 / 1.14
+cm; foot 30, kp 150 0.658 / 0.658 / 0.89 cm (flat_walk: 0.640 / 0.640 / 0.74 cm). The
+reference IK's pelvis task (cost 5, level with the torso's heading; 0 before) lowers the
+step-1 apex by 0.02 m/s and the CoM RMS by 1 mm. Its hands and forearms keep 0.05 m from the
+treads and handrails (instead of 0.02): at 0.02 the forearm on the stance side brushed the
+rail in the stop's rest pose in some runs (measured sim clearance 1.9-2.2 cm there)."""
 
 YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
 YAW_POSTURE_WEIGHT = 50.0
@@ -541,10 +560,11 @@ class ScenarioDriver:
         self._blend = (old, tau)
 
     def _stop_pelvis(self, tau: float, k: int) -> None:
-        """Level the pelvis firmly from the closing swing of the final stop on
-        (:data:`STOP_PELVIS_GAINS`); the walking gains before."""
+        """Level the pelvis firmly (:data:`STOP_PELVIS_GAINS`) from the closing swing of the
+        final stop on and, in a stop inside the walk, from its closing swing until its
+        relaunch (:meth:`StopPosture.firm`); the walking gains elsewhere."""
         sp = self.stop_posture
-        stop = sp is not None and sp.active and k >= len(self.plan.steps) and tau >= sp.t0
+        stop = sp is not None and sp.firm(tau, k)
         if stop == self._pelvis_stop:
             return
         self._pelvis_stop = stop

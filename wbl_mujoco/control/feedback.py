@@ -1,5 +1,6 @@
-r"""Plan clocks: the plan time τ at which the driver samples the phase-space plan; and the
-final stop's CoM reshaping (:class:`StopPosture`).
+r"""Plan clocks: the plan time τ at which the driver samples the phase-space plan; the
+touchdown gate; and, re-exported from :mod:`.stop_posture`, the stops' CoM reshaping
+(:class:`StopPosture`: the final stop and the stops inside the walk).
 
 The phase-space planner is keyframe based: what matters is that the measured sagittal state
 (x, ẋ) follows the planned phase-space curve and that the contact switches happen where the
@@ -30,6 +31,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from wbl_mujoco.control.stop_posture import MidStop, StopPosture
 from wbl_mujoco.phase_space.plan import Plan
 
 
@@ -114,10 +116,13 @@ class TouchdownGate:
     ``max_wait`` [s] after the planned touchdown t_td (then the switch is made anyway).
 
     Args:
-        descent: v_d [m/s]. max_wait: [s].
+        descent: v_d [m/s] (0.5: the swing foot of a tracked swing hovers a few mm above its
+            tread at the planned touchdown; at 0.15 m/s the contact came 40 ms late on
+            stairs_moderate, the CoM kept its switch speed meanwhile and an arm touched the
+            rail in step 3). max_wait: [s].
     """
 
-    def __init__(self, descent: float = 0.15, max_wait: float = 0.1) -> None:
+    def __init__(self, descent: float = 0.5, max_wait: float = 0.1) -> None:
         self.descent = descent
         self.max_wait = max_wait
         self._wait = [0.0, 0.0]
@@ -145,83 +150,5 @@ class TouchdownGate:
         return f"TouchdownGate(descent={self.descent}, max_wait={self.max_wait})"
 
 
-def _quintic(t: float, t0: float, duration: float) -> tuple[float, float, float]:
-    """Minimum-jerk blend s(t) from 0 at t0 to 1 at t0 + duration, with ṡ [1/s], s̈ [1/s²]."""
-    if duration <= 0.0 or t >= t0 + duration:
-        return 1.0, 0.0, 0.0
-    if t <= t0:
-        return 0.0, 0.0, 0.0
-    u = (t - t0) / duration
-    s = u**3 * (10.0 - 15.0 * u + 6.0 * u * u)
-    ds = 30.0 * u * u * (1.0 - u) ** 2 / duration
-    dds = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / duration**2
-    return s, ds, dds
-
-
-class StopPosture:
-    r"""Reshapes the CoM reference of the plan's final stop (samples with k = len(steps)).
-
-    The walking plans keep the CoM at the low walking height ``z_walk`` above the stance sole
-    (:data:`~wbl_mujoco.control.driver.WALK_COM_HEIGHT`, for the leg's reach in long steps)
-    and end with the CoM at rest over the front foot. Held there with the feet together the
-    knees are bent to about 1.4 rad, the pelvis pitch is nearly unobservable to the CoM and
-    torso tasks and the robot tips over backwards. Once the trailing foot lifts for the
-    closing swing (plan time :math:`t_0`, the first sample of the stop with a foot off), the
-    height rises by minimum-jerk blend to ``height`` above the stance sole until the closing
-    touchdown :math:`t_1` (reach is no longer the limit: the legs are under the CoM); from
-    :math:`t_1` the horizontal CoM moves, over ``centre_s`` [s], to the centre of the two soles
-    (the centre of the support polygon):
-
-    .. math::
-
-        c_z(t) = c_z^{plan}(t) + (h - z_{walk})\,s_{01}(t),\qquad
-        c_{xy}(t) = c_{xy}^{plan}(t) + (m_{xy} - c_{xy}^{plan}(t_{end}))\,s_{1}(t)
-
-    with the blends' derivatives added to the velocity and acceleration references. A plan
-    whose stop has no closing swing is left unchanged.
-
-    Args:
-        plan: the walking plan.
-        height: CoM height above the stance sole when the feet are together [m].
-        centre_s: duration of the horizontal shift to the soles' centre [s].
-        scan_dt: plan-time resolution of the search for t0, t1 [s].
-    """
-
-    def __init__(self, plan: Plan, height: float, centre_s: float = 0.3,
-                 scan_dt: float = 0.002) -> None:
-        self.plan = plan
-        self.height = height
-        self.centre_s = centre_s
-        self.n_steps = len(plan.steps)
-        t_stop = float(plan.step_intervals[-1, 1]) if self.n_steps else 0.0
-        ts = np.arange(t_stop, plan.t_end, scan_dt)
-        off = [float(t) for t in ts if not all(plan.sample(float(t)).contacts[:2])]
-        self.active = bool(off)
-        self.t0 = off[0] if off else plan.t_end
-        self.t1 = off[-1] + scan_dt if off else plan.t_end
-        if self.active:
-            start = plan.sample(self.t0)
-            stance = 0 if start.contacts[0] else 1
-            self.dz = height - float(start.com_pos[2] - start.foot_pos[stance][2])
-            end = plan.sample(plan.t_end)
-            self.dxy = np.mean(np.asarray(end.foot_pos)[:, :2], axis=0) - end.com_pos[:2]
-        else:
-            self.dz = 0.0
-            self.dxy = np.zeros(2)
-
-    def shape(self, ref: Any) -> Any:
-        """``ref`` (a plan sample) with the stop's CoM reference reshaped (see the class)."""
-        if not self.active or ref.k < self.n_steps or ref.t <= self.t0:
-            return ref
-        pos = np.array(ref.com_pos, dtype=float)
-        vel = np.array(ref.com_vel, dtype=float)
-        acc = np.array(ref.com_acc, dtype=float)
-        s, ds, dds = _quintic(ref.t, self.t0, self.t1 - self.t0)
-        pos[2] += self.dz * s
-        vel[2] += self.dz * ds
-        acc[2] += self.dz * dds
-        s, ds, dds = _quintic(ref.t, self.t1, self.centre_s)
-        pos[:2] += self.dxy * s
-        vel[:2] += self.dxy * ds
-        acc[:2] += self.dxy * dds
-        return ref._replace(com_pos=pos, com_vel=vel, com_acc=acc)
+__all__ = ["MidStop", "PlanClock", "RealTimeClock", "StopPosture", "TimeShiftClock",
+           "TouchdownGate"]

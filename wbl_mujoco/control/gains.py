@@ -28,6 +28,10 @@ class ControllerGains:
         hand_fmax: grasp force bound per component [N].
         joint_limit_horizon: horizon T [s] of the joint-limit acceleration bounds (0: off).
         ik_period: run the IK every this many control ticks.
+        ik_pelvis_cost: mink cost of the reference IK's pelvis orientation task (level, the
+            torso target's heading; 0: off), see :class:`~wbl_mujoco.control.ik.ReferenceIK`.
+        ik_obstacle_margin: the reference IK keeps the hands and forearms this far from the
+            scene's obstacles (treads, handrails) [m].
         qp_eps: ProxSuite absolute tolerance; qp_max_iter, qp_max_iter_in: its outer and inner
             iteration caps.
     """
@@ -60,6 +64,8 @@ class ControllerGains:
     hand_fmax: float = 800.0
     joint_limit_horizon: float = 0.05
     ik_period: int = 10
+    ik_pelvis_cost: float = 0.0
+    ik_obstacle_margin: float = 0.02
     qp_eps: float = 1e-6
     qp_max_iter: int = 50
     qp_max_iter_in: int = 30

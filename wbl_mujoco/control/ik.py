@@ -6,12 +6,13 @@ since mink optimises every dof it is given) is integrated kinematically at the I
 .. math:: \min_{\Delta q} \sum_i \|J_i \Delta q + \alpha_i e_i\|^2_{W_i} + \lambda\|\Delta q\|^2
           \ \text{s.t. configuration, velocity and collision limits},
 
-with tasks on the CoM, both soles (SE(3)), both grasp sites (position), the torso orientation
-and a posture (the ``home`` keyframe). The collision limit keeps the two legs apart (thigh,
-shank and foot geoms of one leg against those of the other) and, when the caller passes the
-scene's static boxes (:class:`BoxObstacle`, e.g. stair treads; added as world geoms, so no dof),
-the hands and forearms clear of them. The result (q_ref, v_ref = Δq/dt) feeds the QP's posture
-task.
+with tasks on the CoM, both soles (SE(3)), both grasp sites (position), the torso orientation,
+the pelvis orientation (level, with the torso target's heading: :math:`R_{pelvis}^* =
+R_z(\psi_{torso})`) and a posture (the ``home`` keyframe). One collision limit keeps the two
+legs apart (thigh, shank and foot geoms of one leg against those of the other); when the caller
+passes the scene's static boxes (:class:`BoxObstacle`, e.g. stair treads; added as world geoms,
+so no dof), a second one keeps the hands and forearms clear of them by its own margin. The
+result (q_ref, v_ref = Δq/dt) feeds the QP's posture task.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from wbl_mujoco.robot.model import (
     GRASP_SITES,
     HOME_KEY,
     JOINT_NAMES,
+    ROOT_BODY,
     SIDES,
     SOLE_SITES,
     TORSO_BODY,
@@ -114,9 +116,14 @@ class ReferenceIK:
         solver: qpsolvers solver name (``"daqp"`` or ``"proxqp"``).
         joint_velocity_limit: |q̇| bound of every actuated joint [rad/s].
         com_cost, foot_cost, hand_cost, torso_cost, posture_cost: mink task costs.
+        pelvis_cost: orientation cost of the pelvis (floating base) task, level with the
+            torso target's heading (0: off). Without it the pelvis pitch is a null-space
+            motion of the CoM, sole and torso tasks (the waist pitch takes it up) and the
+            reference drifts into a pitched pelvis.
         damping: Levenberg-Marquardt damping of the IK QP.
-        collision_margin: minimum distance between the legs, and between the hands/forearms
-            and each obstacle [m].
+        collision_margin: minimum distance between the legs [m].
+        obstacle_margin: minimum distance between the hands/forearms and each obstacle [m]
+            (None: ``collision_margin``).
         obstacles: static boxes (stairs) the hands and forearms must keep clear of.
     """
 
@@ -129,9 +136,11 @@ class ReferenceIK:
         hand_cost: float = 1.0,
         torso_cost: float = 2.0,
         posture_cost: float = 0.1,
+        pelvis_cost: float = 0.0,
         damping: float = 1e-3,
         collision_margin: float = 0.02,
         obstacles: Sequence[BoxObstacle] = (),
+        obstacle_margin: float | None = None,
     ) -> None:
         if solver not in qpsolvers.available_solvers:
             raise WblError(
@@ -156,24 +165,33 @@ class ReferenceIK:
         self.torso_task = mink.FrameTask(
             TORSO_BODY, "body", position_cost=0.0, orientation_cost=torso_cost
         )
+        self.pelvis_task = mink.FrameTask(
+            ROOT_BODY, "body", position_cost=0.0, orientation_cost=pelvis_cost
+        )
+        self.pelvis_cost = pelvis_cost
         self.posture_task = mink.PostureTask(self.model, cost=posture_cost)
         self.posture_task.set_target_from_configuration(self.configuration)
         left = [f"{SIDES[0]}_{n}" for n in LEG_COLLISION_GEOMS]
         right = [f"{SIDES[1]}_{n}" for n in LEG_COLLISION_GEOMS]
-        pairs: list[tuple[list[str], list[str]]] = [(left, right)]
-        if obstacles:
-            arms = [f"{side}_{n}" for side in SIDES for n in HAND_COLLISION_GEOMS]
-            pairs.append((arms, [box.name for box in obstacles]))
         self.limits = [
             mink.ConfigurationLimit(self.model),
             mink.VelocityLimit(self.model, {j: joint_velocity_limit for j in JOINT_NAMES}),
             DisplacementCollisionLimit(
                 self.model,
-                geom_pairs=pairs,
+                geom_pairs=[(left, right)],
                 minimum_distance_from_collisions=collision_margin,
                 collision_detection_distance=collision_margin + 0.08,
             ),
         ]
+        if obstacles:
+            arms = [f"{side}_{n}" for side in SIDES for n in HAND_COLLISION_GEOMS]
+            margin = collision_margin if obstacle_margin is None else obstacle_margin
+            self.limits.append(DisplacementCollisionLimit(
+                self.model,
+                geom_pairs=[(arms, [box.name for box in obstacles])],
+                minimum_distance_from_collisions=margin,
+                collision_detection_distance=margin + 0.08,
+            ))
         self._v = np.zeros(self.model.nv)
         self.failures = 0
 
@@ -224,6 +242,12 @@ class ReferenceIK:
                 self.hand_tasks[side].set_target(self._se3(hand.position, hand.rotation))
                 tasks.append(self.hand_tasks[side])
         self.torso_task.set_target(self._se3(np.zeros(3), torso_rotation))
+        if self.pelvis_cost > 0.0:
+            yaw = float(np.arctan2(torso_rotation[1, 0], torso_rotation[0, 0]))
+            c, s = np.cos(yaw), np.sin(yaw)
+            level = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            self.pelvis_task.set_target(self._se3(np.zeros(3), level))
+            tasks.append(self.pelvis_task)
         try:
             vel = mink.solve_ik(
                 self.configuration,

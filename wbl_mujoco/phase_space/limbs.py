@@ -2,14 +2,14 @@
 
 Lateral y (world frame [m]): single-foot phases follow the lateral PIPM about the stance
 foot, the hang follows the PM about the hand's y; double-support phases (launch, SLM, final
-stop) are cubic Hermite pieces. After each single-foot phase the next lateral foothold comes
-from the Newton-Raphson search :func:`~.switch.lateral_foot_placement`: from the lateral
-state at the sagittal switch, the CoM on the new foot turns (lateral keyframe, ydot = 0) at
-the middle of its single support, shifted by at most a quarter of it to steer the lateral
-switch position back to the walking line y = 0. The lateral switch is then simultaneous with
-the sagittal one and the sway stays bounded. A swing step's take-off foot and hand y are
-solved together so that the CoM leaves the hang on the walking line moving towards the
-landing foot at the nominal lateral speed.
+stop) are cubic Hermite pieces (a stop: :func:`_stop_lateral`). After each single-foot phase
+the next lateral foothold comes from the Newton-Raphson search
+:func:`~.switch.lateral_foot_placement`: from the lateral state at the sagittal switch, the CoM
+on the new foot turns (lateral keyframe, ydot = 0) at the middle of its single support, shifted
+by at most a quarter of it to steer the lateral switch position back to the walking line
+y = 0. The lateral switch is then simultaneous with the sagittal one and the sway stays
+bounded. A swing step's take-off foot and hand y are solved together so that the CoM leaves
+the hang on the walking line moving towards the landing foot at the nominal lateral speed.
 """
 
 from __future__ import annotations
@@ -46,6 +46,21 @@ def hermite(t0: float, t1: float, y0: float, v0: float, y1: float, v1: float) ->
     b = (3.0 * (y1 - y0) - (2.0 * v0 + v1) * T) / (T * T)
     d = (2.0 * (y0 - y1) + (v0 + v1) * T) / (T**3)
     return Piece(t0, t1, POLY, y0, v0, b, d)
+
+
+def _stop_lateral(p, t_in: float, y0: float, yd0: float, t_rest: float, t_end: float,
+                  over: float, mid: float | None) -> list[Piece]:
+    """Lateral y [m] of a stop over [t_in, t_end] [s]: to rest at ``over`` at t_rest, held; the
+    final stop then shifts to ``mid`` over ``stop_shift_s``, a stop inside the walk (``mid``
+    None) stays over its stance foot for its relaunch (see :data:`PlannerParams.stop_shift_s`)."""
+    hold = [hermite(t_in, t_rest, y0, yd0, over, 0.0)]
+    if mid is None:
+        return hold + [hermite(t_rest, t_end, over, 0.0, over, 0.0)]
+    t_s0 = min(t_rest + 2.0 * p.settle_s + p.close_s, t_end)
+    t_shift = min(t_s0 + p.stop_shift_s, t_s0 + 0.8 * (t_end - t_s0))
+    return hold + [hermite(t_rest, t_s0, over, 0.0, over, 0.0),
+                   hermite(t_s0, t_shift, over, 0.0, mid, 0.0),
+                   hermite(t_shift, t_end, mid, 0.0, mid, 0.0)]
 
 
 def turn_offset(p, grid_nominal: tuple[float, float]) -> tuple[float, float]:
@@ -170,26 +185,16 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
             place(k, pm, st.grasp, st.t_out)
         else:
             Y[k + 1] = chain_foot(k + 1)
-            over = Y[k] - _side(s) * 0.01
-            t_mid = st.rest + p.settle_s + p.close_s
-            mid = 0.5 * (Y[k] + Y[k + 1])
-            yp += [hermite(st.t_in, st.rest, y0, yd0, over, 0.0),
-                   hermite(st.rest, t_mid, over, 0.0, over, 0.0),
-                   hermite(t_mid, t_mid + p.settle_s, over, 0.0, mid, 0.0),
-                   hermite(t_mid + p.settle_s, st.launch, mid, 0.0, mid, 0.0),
-                   hermite(st.launch, st.t_out, mid, 0.0, 0.0,
-                           _side(stance_foot(k + 1)) * v_lat)]
+            over = Y[k] - _side(s) * p.stop_inside
+            yp += _stop_lateral(p, st.t_in, y0, yd0, st.rest, st.launch, over, None)
+            yp.append(hermite(st.launch, st.t_out, over, 0.0, 0.0,
+                              _side(stance_foot(k + 1)) * v_lat))
     # final stop on the last foothold, the other foot closes beside it
     sK = stance_foot(K)
     y0, yd0 = y_state(sag.times[-1].t_out)
-    over = Y[K] - _side(sK) * 0.01
     y_close = Y[K] - _side(sK) * p.hip_width
-    t_mid = sag.t_final_rest + p.settle_s + p.close_s
-    mid = 0.5 * (Y[K] + y_close)
-    yp += [hermite(sag.times[-1].t_out, sag.t_final_rest, y0, yd0, over, 0.0),
-           hermite(sag.t_final_rest, t_mid, over, 0.0, over, 0.0),
-           hermite(t_mid, t_mid + p.settle_s, over, 0.0, mid, 0.0),
-           hermite(t_mid + p.settle_s, sag.t_end, mid, 0.0, mid, 0.0)]
+    yp += _stop_lateral(p, sag.times[-1].t_out, y0, yd0, sag.t_final_rest, sag.t_end,
+                        Y[K] - _side(sK) * p.stop_inside, 0.5 * (Y[K] + y_close))
     yp = [q for q in yp if q.t1 > q.t0] or yp[:1]
 
     # ---- feet ---------------------------------------------------------------------

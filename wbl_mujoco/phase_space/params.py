@@ -23,13 +23,28 @@ class PlannerParams:
         stop_step: where the free foot closes in a stop, ahead of the stance foot (x).
         close_s: duration of the closing swing of the free foot while at rest.
         settle_s: pause at rest before and after a closing swing.
-        human_margin_s: wait beyond the human's announced time.
+        stop_inside: in a stop the lateral CoM comes to rest this far inside the stance foot's
+            centre (y, towards the other foot), where it stays during the closing swing.
+        stop_shift_s: duration of the final stop's lateral CoM shift from over the stance foot
+            to the middle of the closed feet, from ``settle_s`` after the closing touchdown on
+            (over ``settle_s`` from the touchdown, as before, it peaked at 30 m/s^2 and threw
+            the arms up in the closed loop). A stop inside the walk stays over its stance foot
+            until the relaunch: the shift's push towards the closing foot unloaded that foot as
+            it landed, and the relaunch from the middle to the walking line at the lateral
+            switch speed ended at 2.1 m/s^2, its CoP beyond the rear foot's outer edge; from over
+            the stance foot it ends at 0.9 m/s^2 with the CoP on that foot (human_flat: the
+            stop's contact mismatch 0.041 -> 0.012 s).
+        human_margin_s: wait beyond the human's announced time (the closed loop: from seeing
+            the way clear to the relaunch). With the settle and closing phases it is the
+            shortest hold of a stop, over which the control's stop posture moves the CoM
+            over the stance foot (``StopPosture.creep_s``): 1.0 s keeps that creep at 0.06 m/s.
         initial_hold_s: standing still at t = 0 before the launch.
         initial_stance_offset: first stance foot ahead of the start tread's centre.
         initial_rear_gap: the other foot this far behind it at t = 0 (kept on the tread).
         pm_landing_distance: landing foothold of a swing step this far beyond the handle.
         launch_fraction: the CoM starts the launch at this fraction of the foot gap.
-        end_hold_s: standing still at the end.
+        end_hold_s: standing still at the end (after the closing swing's settle; it holds
+            the lateral shift to the middle of the feet, ``stop_shift_s``, and a rest after).
         blend_halfwidth: half width in x of the parabolic blends of the CoM height path.
         reach_s: duration of a hand reach to (and back from) a rail contact.
         grasp_reach_s: duration of the reach up to the ceiling handle.
@@ -49,13 +64,15 @@ class PlannerParams:
     stop_step: float = 0.15
     close_s: float = 0.6
     settle_s: float = 0.15
-    human_margin_s: float = 0.5
+    stop_inside: float = 0.025
+    stop_shift_s: float = 0.6
+    human_margin_s: float = 1.0
     initial_hold_s: float = 0.3
     initial_stance_offset: float = 0.0
     initial_rear_gap: float = 0.25
     pm_landing_distance: float = 0.6
     launch_fraction: float = 0.7
-    end_hold_s: float = 0.5
+    end_hold_s: float = 0.8
     blend_halfwidth: float = 0.04
     reach_s: float = 0.4
     grasp_reach_s: float = 0.8
