@@ -1,9 +1,9 @@
 """``wbl run`` and ``wbl bench``: bad input (one line, exit 2, no output files) and the CI gate
 (short closed-loop runs through the command line, marker ``sim``).
 
-The gate runs one short scenario per event kind with the synthesized automaton. Those the
-controller cannot do yet are xfails carrying the measured failure (not strict: an XPASS shows
-in the report when the controller learns them).
+The gate runs one short scenario per event kind with the synthesized automaton: flat, moderate
+stairs (mu/md), a human stepping in (ha), a stair crack (sc). What the controller cannot do
+yet is an xfail carrying the measured failure (not strict: an XPASS shows in the report).
 """
 
 from __future__ import annotations
@@ -163,16 +163,16 @@ def test_bench_runs_baselines_in_parallel(tmp_path, capsys) -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "mid-run stop (#5): the executive senses the human during step 1 (t = 1.68 s) and replans "
-    "a stop on tread 2 (e=ha, s=ld_ah); the robot tips over (torso 30 deg) at t = 3.4 s in "
-    "the stop; the same stop planned in advance tips in step 1 at 1.33 s"))
 def test_gate_human_stop_and_relaunch(tmp_path) -> None:
+    """The human is sensed while walking in; the automaton stops the robot on the tread before
+    it (SLM), the stop holds until the sensor sees the tread clear, then the robot walks on."""
     report = tmp_path / "h.json"
     assert main(["run", str(GATE / "human_flat.toml"), "--quiet", "--json",
                  str(report)]) == 0
     data = json.loads(report.read_text())
-    assert [s["e"] for s in data["steps"]].count("ha") == 1
+    steps = [(s["e"], s["p"]) for s in data["steps"]]
+    assert steps.count(("ha", "SLM")) == 1 and len(steps) == 6, steps
+    assert data["violations"] == [] and data["qp_failures"] == 0
 
 
 @pytest.mark.sim
@@ -185,10 +185,12 @@ def test_gate_crack_swing() -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "stairs (#5): stairs_moderate tips over in step 1 (see tests/test_control_walk.py)"))
-def test_gate_stairs() -> None:
-    assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet"]) == 0
+def test_gate_stairs(tmp_path) -> None:
+    report = tmp_path / "s.json"
+    assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    assert {s["e"] for s in data["steps"]} == {"mu", "md"} and data["qp_failures"] == 0
 
 
 def test_bench_ray_without_ray_or_cluster_is_one_line(capsys) -> None:

@@ -26,7 +26,7 @@ from wbl_mujoco.phase_space.keyframes import KeyframeGrid
 from wbl_mujoco.spec.vocabulary import STOP, SWING, EnvAction, Keyframe
 from wbl_mujoco.world.scenario import Tread
 from wbl_mujoco.world.sensing import SensedStep, TerrainSensor
-from wbl_mujoco.world.steps import choose_keyframe, rise_class
+from wbl_mujoco.world.steps import choose_keyframe
 
 
 @dataclass(frozen=True)
@@ -50,14 +50,6 @@ def tread_at(treads: Sequence[Tread], x: float) -> int | None:
         if t.x_start - 1e-6 <= x <= t.x_end + 1e-6:
             return i
     return None
-
-
-def terrain_action(sensed: SensedStep) -> EnvAction:
-    """The move the terrain alone asks for (a human ignored): sc over a gap, else the rise
-    class."""
-    if sensed.gap is not None:
-        return EnvAction.SC
-    return rise_class(sensed.rise) if sensed.e is EnvAction.HA else sensed.e
 
 
 @dataclass
@@ -162,7 +154,7 @@ def sense_ahead(sensor: TerrainSensor, data: mujoco.MjData, treads: Sequence[Tre
 def _terrain_move(sensed: SensedStep, cur: int, treads: Sequence[Tread],
                   rule: KeyframeRule) -> Move | None:
     """The step onto the sensed landing tread with the human ignored."""
-    e = terrain_action(sensed)
+    e = sensed.terrain_e
     landing = tread_at(treads, 0.5 * (sensed.landing_x_start + sensed.landing_x_end))
     q = rule.keyframe(e, sensed.step_length)
     if landing is None or q is None:

@@ -57,6 +57,7 @@ class SensedStep:
 
     Attributes:
         e: environment action of the next step.
+        terrain_e: the action the terrain alone asks for (e with a human ignored).
         rise: landing tread height minus stance height [m] (+ up).
         step_length: landing tread length along x [m].
         stance_height: z of the stance tread [m].
@@ -68,6 +69,7 @@ class SensedStep:
     """
 
     e: EnvAction
+    terrain_e: EnvAction
     rise: float
     step_length: float
     stance_height: float
@@ -180,13 +182,13 @@ class TerrainSensor:
         rise = landing[2] - stance_z
         gap = (stance_end, l_start) if gap_lo else None
         human = self._human_over(data, l_start, l_end, landing[2])
-        if human:
-            e = EnvAction.HA
-        elif gap is not None:
-            e = EnvAction.SC
+        if gap is not None:
+            terrain = EnvAction.SC
         else:  # the files keep rises 2 mm clear of 0: sub-mm noise below 0 is flat
-            e = rise_class(0.0 if -FLAT_TOL < rise < 0.0 else rise)
-        return SensedStep(e=e, rise=rise, step_length=l_end - l_start, stance_height=stance_z,
+            terrain = rise_class(0.0 if -FLAT_TOL < rise < 0.0 else rise)
+        e = EnvAction.HA if human else terrain
+        return SensedStep(e=e, terrain_e=terrain, rise=rise, step_length=l_end - l_start,
+                          stance_height=stance_z,
                           stance_x_end=stance_end, landing_x_start=l_start, landing_x_end=l_end,
                           landing_height=landing[2], gap=gap, human=human)
 
