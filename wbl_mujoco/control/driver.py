@@ -71,6 +71,7 @@ from wbl_mujoco.phase_space import (
     StepCommand,
     plan_steps,
 )
+from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES, NV
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
@@ -551,8 +552,16 @@ class ScenarioDriver:
         old = self.plan
         self.commands = tuple(replan.commands)
         self.waits = dict(replan.waits)
-        self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
-                               self.waits)
+        # the footholds already planted (steps up to the current one) stay where they are
+        k_now = old.sample(tau).k
+        pinned = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
+                                                                       len(old.steps)))}
+        try:
+            self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
+                                   self.waits, pinned)
+        except PlanError:  # the new moves need the planted footholds elsewhere: let them move
+            self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
+                                   self.waits)
         if self.stop_height is not None:
             self.stop_posture = StopPosture(self.plan, self.stop_height)
         self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}

@@ -11,7 +11,7 @@ a stop's ``stop_step``, and ``pm_landing_distance`` before and beyond a ceiling 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 from scipy.optimize import linprog
@@ -25,19 +25,21 @@ from wbl_mujoco.world.scenario import Tread
 
 
 def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
-                   grid: KeyframeGrid, p: PlannerParams) -> list[float]:
+                   grid: KeyframeGrid, p: PlannerParams,
+                   pinned: Mapping[int, float] | None = None) -> list[float]:
     """x_0..x_K [m] (see the module docstring). Raises PlanError when no footholds exist.
 
     The step lengths are kept 1 cm inside their cells when that is feasible, 2 mm otherwise.
+    ``pinned`` fixes x_j [m] for the given j (a replan keeps the footholds already planted).
     """
     try:
-        return _solve(commands, treads, grid, p, 0.01)
+        return _solve(commands, treads, grid, p, 0.01, pinned or {})
     except PlanError:
-        return _solve(commands, treads, grid, p, 0.002)
+        return _solve(commands, treads, grid, p, 0.002, pinned or {})
 
 
 def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
-           p: PlannerParams, inset: float) -> list[float]:
+           p: PlannerParams, inset: float, pinned: Mapping[int, float]) -> list[float]:
     K = len(commands)
     n = K + 1
     bounds: list[tuple[float, float]] = []
@@ -68,6 +70,9 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         else:  # the keyframe's step length first, the tread centre second
             terms += [({k + 1: 1.0, k: -1.0}, grid.value(c.q)[1], 3.0),
                       ({k + 1: 1.0}, to.x_center, 0.5)]
+    for j, x in pinned.items():
+        if 0 <= j < n:
+            bounds[j] = (x, x)
     nt = len(terms)
     # variables: x (n), e (nt) >= |a.x - t|
     a_ub, b_ub = [], []
