@@ -29,6 +29,7 @@ import pinocchio as pin
 
 from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
 from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.hand_push import HandBox
 from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.control.references import (
@@ -101,6 +102,8 @@ class WholeBodyController:
         self.timestep = float(model.opt.timestep)
         self.state_map = StateMap.from_index(self.index)
         self.robot = robot or build_pinocchio_model()
+        self.hand_box = HandBox.from_model(model, prefix)
+        self.push_frames = tuple(self._push_frame(i) for i in range(len(SIDES)))
         self.kin = RobotKinematics(self.robot.model)
         self.ik = ReferenceIK(solver=ik_solver, obstacles=obstacles)
         nv = self.robot.model.nv
@@ -146,6 +149,7 @@ class WholeBodyController:
             np.array(model_pin.upperPositionLimit[7:]),
         )
         self._qps: dict[SupportSet, WholeBodyQP] = {}
+        self._push_contacts: dict[tuple[int, tuple[float, float, float]], PointContact] = {}
         self.support = DOUBLE_SUPPORT
         self.references: TaskReferences | None = None
         self.joint_reference: JointReference | None = None
@@ -164,9 +168,7 @@ class WholeBodyController:
             contacts: list[Contact] = [
                 c for c, on in zip(self.foot_contacts, self.support.feet, strict=True) if on
             ]
-            contacts += [
-                c for c, on in zip(self.hand_contacts, self.support.hands, strict=True) if on
-            ]
+            contacts += [self._hand_contact(i) for i, on in enumerate(self.support.hands) if on]
             g = self.gains
             qp = WholeBodyQP(
                 self.robot.model.nv, contacts, self.index.ctrl_low, self.index.ctrl_high,
@@ -178,6 +180,46 @@ class WholeBodyController:
             qp.set_force_reference(self.kin.mass)
             self._qps[self.support] = qp
         return qp
+
+    def _push_frame(self, i: int) -> int:
+        """Frame id of hand ``i``'s push point (``<side>_push``, on the hand's joint, added to
+        the Pinocchio model once; placed at each push by :meth:`_place_push_frame`)."""
+        m = self.robot.model
+        name = f"{SIDES[i]}_push"
+        if m.existFrame(name):
+            return int(m.getFrameId(name))
+        grasp = self.robot.grasp_frames[i]
+        g = m.frames[grasp]
+        return int(m.addFrame(pin.Frame(name, g.parentJoint, grasp, g.placement,
+                                        pin.FrameType.OP_FRAME)))
+
+    def _place_push_frame(self, i: int, normal: np.ndarray) -> None:
+        """Put hand ``i``'s push frame on the hand box's lowest point along ``normal`` at the
+        hand's current rotation (:meth:`HandBox.lowest_local`): the point that touches the
+        surface, where the QP's push force acts (the grasp site lies inside the box)."""
+        m = self.robot.model
+        grasp = self.robot.grasp_frames[i]
+        rot = self.kin.frame_pose(grasp).rotation
+        local = self.hand_box.lowest_local(rot, normal)
+        frame = m.frames[self.push_frames[i]]
+        frame.placement = m.frames[grasp].placement * pin.SE3(np.eye(3), local)
+        m.frames[self.push_frames[i]] = frame
+
+    def _hand_contact(self, i: int) -> PointContact:
+        """Hand ``i``'s contact of the current support set: the bilateral grasp, or a
+        unilateral push about the set's normal for that hand (built on first use and kept)."""
+        normal = self.support.hand_normals[i]
+        if normal is None:
+            return self.hand_contacts[i]
+        push = self._push_contacts.get((i, normal))
+        if push is None:
+            g = self.gains
+            push = PointContact(
+                f"{SIDES[i]}_hand", self.push_frames[i], bilateral=False, mu=g.friction,
+                fmin=0.0, fmax=g.push_fmax, normal=normal, kd=g.contact_kd,
+            )
+            self._push_contacts[(i, normal)] = push
+        return push
 
     @property
     def qp_failures(self) -> int:
@@ -215,8 +257,12 @@ class WholeBodyController:
             if on and not self.support.feet[i]:
                 self._foot_hold[i] = self._pose_of(self.foot_contacts[i].frame)
         for i, on in enumerate(support.hands):
-            if on and not self.support.hands[i]:
+            normal = support.hand_normals[i]
+            if on and not (self.support.hands[i]
+                           and self.support.hand_normals[i] == normal):
                 self._hand_hold[i] = FrameReference(*self._pose_of(self.hand_contacts[i].frame))
+                if normal is not None:
+                    self._place_push_frame(i, np.asarray(normal, dtype=float))
             elif not on:
                 self._hand_hold[i] = None
         self.support = support

@@ -11,7 +11,9 @@ One run of :class:`ScenarioDriver`:
    ``plan.sample(τ)`` (its final stop reshaped by
    :class:`~wbl_mujoco.control.feedback.StopPosture`, and the pelvis task firm from the stop's
    closing swing on) -> :func:`phase_from_reference` -> support set (a planned touchdown
-   joins it when MuJoCo reports the foot touching, :class:`TouchdownGate`) and references ->
+   joins it when MuJoCo reports the foot touching, :class:`TouchdownGate`; an MMCM hand push
+   is unilateral on the rail top and joins when MuJoCo reports the hand on a rail,
+   :class:`~wbl_mujoco.control.hand_push.HandPushGate`) and references ->
    controller torques -> the human driver's mocap update -> ``mujoco.mj_step``; then the
    per-tick monitors (:class:`FallMonitor`, :class:`ContactMonitor`) on the new state;
 4. per step k (the plan-clock interval of ``plan.steps[k]``): a :class:`StepMeasurement` for
@@ -45,6 +47,7 @@ import numpy as np
 from wbl_mujoco.control.controller import ControlInfo, WholeBodyController
 from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
 from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.hand_push import HandBox, HandPushGate, push_contacts
 from wbl_mujoco.control.ik import BoxObstacle
 from wbl_mujoco.control.plan_adapter import phase_from_reference
 from wbl_mujoco.control.references import (
@@ -71,7 +74,7 @@ from wbl_mujoco.phase_space import (
     StepCommand,
     plan_steps,
 )
-from wbl_mujoco.robot.model import FOOT_BODIES, JOINT_NAMES, NV
+from wbl_mujoco.robot.model import FOOT_BODIES, HAND_BODIES, JOINT_NAMES, NV
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
 from wbl_mujoco.world.scenario import Tread
@@ -141,6 +144,27 @@ CoM and torso tasks that runs away in the stop (measured on flat_walk: pelvis fr
 -70 deg in the 0.75 s closing swing, the waist pitch at 1.1 rad keeping the torso upright; the
 robot then tips over backwards 80 ms after the plan's end). Walking with these gains falls in
 steps 0-1."""
+
+PUSH_HAND_WEIGHT = 300.0
+"""QP weight of a hand's position task around a planned push (its approach, its wait for the
+touch, its departure; :class:`~wbl_mujoco.control.hand_push.HandPushGate`), instead of the
+free hand's ``gains.hand_weight``: with the free hand's weight the dominant CoM task swings the
+arm as a balance mass and the hand ends 0.3 m from the rail point (measured on stairs_huge)."""
+
+PUSH_TORSO_WEIGHT = 100.0
+"""QP weight of the torso orientation task from :data:`PUSH_TORSO_LEAD` before a planned push
+to :data:`PUSH_TORSO_TAIL` after it (the walking weight elsewhere, :data:`WALK_GAINS`). The
+arm's reach and push react on the torso: on stairs_huge with the walking weight 10 the torso
+tilts 27 deg in step 0 and the robot falls in step 1 (1.45 s); with 100 from 0.1 s before to
+0.4 s after each push it stays under 8 deg through step 2 and falls in step 3 (3.36 s). The
+result is sensitive: 50 or 200, or a lead of 0.2-0.4 s, fall in steps 1-3 (0.4 s also puts
+step 0's length at 0.527 m, outside its cell)."""
+
+PUSH_TORSO_LEAD = 0.1
+"""How long [s] before a planned push the torso task turns firm (:data:`PUSH_TORSO_WEIGHT`)."""
+
+PUSH_TORSO_TAIL = 0.4
+"""How long [s] after a planned push the torso task stays firm."""
 
 SETTLE_S = 1.0
 """Simulated time [s] the robot holds the plan's final reference after its end before the
@@ -262,7 +286,8 @@ class DriveResult:
 
 def scene_obstacles(scene: Scene) -> tuple[BoxObstacle, ...]:
     """The scene's tread boxes and handrails (capsules along x, as their bounding boxes) as IK
-    obstacles: the hands and forearms keep clear of them."""
+    obstacles: the hands and forearms keep clear of the treads, the forearms of the rails (the
+    hands push on the rails in MMCM steps, :mod:`~wbl_mujoco.control.hand_push`)."""
     out = []
     m = scene.model
     for g in range(m.ngeom):
@@ -273,7 +298,7 @@ def scene_obstacles(scene: Scene) -> tuple[BoxObstacle, ...]:
               and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE):
             radius, half = float(m.geom_size[g][0]), float(m.geom_size[g][1])
             out.append(BoxObstacle(name, tuple(m.geom_pos[g]),
-                                   (half + radius, radius, radius)))
+                                   (half + radius, radius, radius), hands=False))
     return tuple(out)
 
 
@@ -369,6 +394,8 @@ class ScenarioDriver:
         self.data = mujoco.MjData(self.model)
         self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
                                          | {c.t1 for c in self.plan.contact_schedule}))
+        self.hand_box = HandBox.from_model(self.model, ROBOT_PREFIX)
+        self.push_gate = HandPushGate(push_contacts(self.plan), self.hand_box)
         self.standing_height = self._standing_height()
         self._pelvis_stop = False
         self.violations: list[Violation] = []
@@ -435,6 +462,7 @@ class ScenarioDriver:
         self.clock = clock
         gate = TouchdownGate()
         touching = (True, True)
+        hand_touching = (False, False)
         reader = ContactReader(m, idx)
         fall = FallMonitor(idx, self.scene.scenario.treads, self.standing_height)
         contact = ContactMonitor()
@@ -477,6 +505,7 @@ class ScenarioDriver:
                     tracker = _StepTracker(k, float(d.time), stance, sensed)
             phase = phase_from_reference(ref, next_ref=self._sample(tau + 1e-3))
             support, refs = self._gate(gate, ref, phase.support, phase.references, touching, dt)
+            support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
             ctl.set_support(support)
             ctl.set_references(refs)
             self._stop_pelvis(tau, k)
@@ -493,6 +522,8 @@ class ScenarioDriver:
             contacts = reader.read(d)
             self.last_contacts = contacts
             touching = (FOOT_BODIES[0] in contacts.limbs, FOOT_BODIES[1] in contacts.limbs)
+            hand_touching = ((HAND_BODIES[0], "rail") in contacts.pairs,
+                             (HAND_BODIES[1], "rail") in contacts.pairs)
             step_k = k if tracker is not None else len(plan.steps)
             new = fall.observe(step_k, float(d.time), d, contacts)
             new += contact.observe(step_k, float(d.time), contacts)
@@ -538,6 +569,7 @@ class ScenarioDriver:
             self.stop_posture = StopPosture(self.plan, self.stop_height)
         self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
                                          | {c.t1 for c in self.plan.contact_schedule}))
+        self.push_gate = HandPushGate(push_contacts(self.plan), self.hand_box)
         self._blend = (old, tau)
 
     def _stop_pelvis(self, tau: float, k: int) -> None:
@@ -585,6 +617,46 @@ class ScenarioDriver:
                 feet[i] = FrameReference(pos, np.eye(3), vel)
         refs = dataclasses.replace(refs, feet=(feet[0], feet[1]))
         support = dataclasses.replace(support, left_foot=feet_in[0], right_foot=feet_in[1])
+        return support, refs
+
+    def _gate_hands(self, tau: float, support: SupportSet, refs: TaskReferences,
+                    touching: tuple[bool, bool], dt: float
+                    ) -> tuple[SupportSet, TaskReferences]:
+        """Planned hand pushes (MMCM, :class:`HandPushGate`): a push is unilateral about its
+        normal and joins the support when MuJoCo reports the hand on a rail (with the touchdown
+        gate; without it, on the plan's clock); the free hand's reference approaches and leaves
+        a push from above. Other hand contacts (the PM grasp) pass unchanged."""
+        pg = self.push_gate
+        if not pg.pushes:
+            return support, refs
+        flags, normals, hands = list(support.hands), list(support.hand_normals), list(refs.hands)
+        ctl = self.controller
+        near = [pg.near(i, tau) for i in range(2)]
+        firm = any(pg.near(i, tau, PUSH_TORSO_LEAD, PUSH_TORSO_TAIL) for i in range(2))
+        ctl.torso_task.set_weight(PUSH_TORSO_WEIGHT if firm else ctl.gains.torso_weight)
+        for i in range(2):
+            ctl.hand_tasks[i].set_weight(PUSH_HAND_WEIGHT if near[i] else ctl.gains.hand_weight)
+            rot = self.data.xmat[ctl.index.hand_bodies[i]].reshape(3, 3)
+            push = pg.push_at(i, tau) if flags[i] else None
+            if push is not None:
+                active = ctl.support.hands[i] and ctl.support.hand_normals[i] == push.normal
+                joined, target = pg.gate(push, active, touching[i] or not self.touchdown_gate,
+                                         rot, dt)
+                normals[i] = push.normal
+                if not joined:
+                    flags[i] = False
+                    hands[i] = target
+            else:
+                pg.release(i)
+                if hands[i] is not None:
+                    hands[i] = pg.shape(i, tau, hands[i], rot, refs.com.position,
+                                        refs.com.velocity)
+        if not any(support.feet) and not any(flags):  # no limb left: join on the clock
+            flags = list(support.hands)
+        normals = [n if f else None for f, n in zip(flags, normals, strict=True)]
+        support = dataclasses.replace(support, left_hand=flags[0], right_hand=flags[1],
+                                      hand_normals=(normals[0], normals[1]))
+        refs = dataclasses.replace(refs, hands=(hands[0], hands[1]))
         return support, refs
 
     def _observe_step(self, tr: _StepTracker, ref: Reference, com: np.ndarray,

@@ -26,6 +26,10 @@ class ControllerGains:
         corner_fmin: minimum normal force per stance corner [N].
         contact_kd: velocity damping in the contact rows [1/s].
         hand_fmax: grasp force bound per component [N].
+        push_fmax: normal force bound of a hand push (unilateral, MMCM on a rail top) [N].
+            Measured on stairs_huge: with 800 N the 1 s push of step 2 rolls the CoM 18 cm
+            away from the pushing hand and the robot falls in step 3; with 150 N step 2 ends
+            with no contact mismatch and the fall moves to the end of step 3.
         joint_limit_horizon: horizon T [s] of the joint-limit acceleration bounds (0: off).
         ik_period: run the IK every this many control ticks.
         qp_eps: ProxSuite absolute tolerance; qp_max_iter, qp_max_iter_in: its outer and inner
@@ -58,6 +62,7 @@ class ControllerGains:
     corner_fmin: float = 2.0
     contact_kd: float = 0.0
     hand_fmax: float = 800.0
+    push_fmax: float = 150.0
     joint_limit_horizon: float = 0.05
     ik_period: int = 10
     qp_eps: float = 1e-6

@@ -80,11 +80,14 @@ class BoxObstacle:
         name: geom name in the IK model (must not clash with robot names).
         center: box centre in the world [m].
         half_size: half extents along the world axes [m].
+        hands: the hands keep clear of it too (False: only the forearms, e.g. a handrail a
+            hand pushes on).
     """
 
     name: str
     center: tuple[float, float, float]
     half_size: tuple[float, float, float]
+    hands: bool = True
 
 
 HAND_COLLISION_GEOMS = ("hand", "forearm")
@@ -117,7 +120,8 @@ class ReferenceIK:
         damping: Levenberg-Marquardt damping of the IK QP.
         collision_margin: minimum distance between the legs, and between the hands/forearms
             and each obstacle [m].
-        obstacles: static boxes (stairs) the hands and forearms must keep clear of.
+        obstacles: static boxes (stairs) the forearms, and the hands unless a box says
+            otherwise (:attr:`BoxObstacle.hands`), must keep clear of.
     """
 
     def __init__(
@@ -162,8 +166,12 @@ class ReferenceIK:
         right = [f"{SIDES[1]}_{n}" for n in LEG_COLLISION_GEOMS]
         pairs: list[tuple[list[str], list[str]]] = [(left, right)]
         if obstacles:
-            arms = [f"{side}_{n}" for side in SIDES for n in HAND_COLLISION_GEOMS]
-            pairs.append((arms, [box.name for box in obstacles]))
+            forearms = [f"{side}_{HAND_COLLISION_GEOMS[1]}" for side in SIDES]
+            pairs.append((forearms, [box.name for box in obstacles]))
+            hand_boxes = [box.name for box in obstacles if box.hands]
+            if hand_boxes:
+                pairs.append(([f"{side}_{HAND_COLLISION_GEOMS[0]}" for side in SIDES],
+                              hand_boxes))
         self.limits = [
             mink.ConfigurationLimit(self.model),
             mink.VelocityLimit(self.model, {j: joint_velocity_limit for j in JOINT_NAMES}),

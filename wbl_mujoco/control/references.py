@@ -98,18 +98,27 @@ class JointReference:
     v: np.ndarray
 
 
+Normal = tuple[float, float, float]
+"""A contact surface's unit normal in the world frame (pointing out of the surface, into the
+robot)."""
+
+
 @dataclass(frozen=True)
 class SupportSet:
     """Which limbs are rigid contacts of the QP in the current phase.
 
-    Feet are surface contacts (four corners, unilateral, friction pyramids); hands are point
-    contacts, bilateral (a grasped handle).
+    Feet are surface contacts (four corners, unilateral, friction pyramids). Hands are point
+    contacts of one of two kinds, per hand in ``hand_normals``: None, a grasp (bilateral, a
+    handle held in the hand: PM); a unit normal n (world frame), a push on a surface
+    (unilateral: a friction pyramid about n and a normal force >= 0; MMCM on a rail top,
+    n = +z).
     """
 
     left_foot: bool = True
     right_foot: bool = True
     left_hand: bool = False
     right_hand: bool = False
+    hand_normals: tuple[Normal | None, Normal | None] = (None, None)
 
     @property
     def feet(self) -> tuple[bool, bool]:
@@ -133,6 +142,12 @@ class SupportSet:
     def __post_init__(self) -> None:
         if not any((self.left_foot, self.right_foot, self.left_hand, self.right_hand)):
             raise WblError("SupportSet: at least one contact must be active (no flight phases)")
+        if len(self.hand_normals) != len(SIDES):
+            raise WblError("SupportSet: hand_normals is a (left, right) pair")
+        for n in self.hand_normals:
+            if n is not None and (len(n) != 3 or not np.all(np.isfinite(n))
+                                  or abs(float(np.linalg.norm(n)) - 1.0) > 1e-6):
+                raise WblError(f"SupportSet: a push normal must be a finite unit 3-vector, got {n}")
 
 
 DOUBLE_SUPPORT = SupportSet()

@@ -1,0 +1,239 @@
+"""MMCM hand pushes on the side rails (stairs_huge): the push contact kind, the planned pushes,
+the IK obstacles, and closed-loop runs (marker ``sim``).
+
+A planned MMCM hand contact is a unilateral push on the rail top (friction pyramid about +z)
+at the hand box's lowest point; it joins the QP's support only when MuJoCo reports that hand on
+a rail; the IK keeps the forearms, not the hands, clear of the rails. The full scenario does
+not walk yet: that run is an xfail with the measured numbers.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from wbl_mujoco.control.contact import PointContact
+from wbl_mujoco.control.driver import DriveResult, ScenarioDriver, scene_obstacles
+from wbl_mujoco.control.hand_push import HandBox, HandPushGate, PushContact, push_contacts
+from wbl_mujoco.control.references import FrameReference, SupportSet
+from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
+from wbl_mujoco.world.parse import load_scenario
+from wbl_mujoco.world.scene import build_scene
+from wbl_mujoco.world.steps import intended_steps
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+GRID = KeyframeGrid(3)
+PUSH = SupportSet(left_foot=False, right_foot=True, right_hand=True,
+                  hand_normals=(None, (0.0, 0.0, 1.0)))
+
+
+def make_driver() -> ScenarioDriver:
+    scenario = load_scenario(SCENARIOS / "stairs_huge.toml")
+    return ScenarioDriver(build_scene(scenario),
+                          commands_from_steps(intended_steps(scenario, GRID)), GRID)
+
+
+@pytest.fixture(scope="module")
+def driver() -> ScenarioDriver:
+    return make_driver()
+
+
+def test_support_set_push_normal_is_checked() -> None:
+    assert PUSH.hand_normals[1] == (0.0, 0.0, 1.0)
+    assert SupportSet(right_hand=True) != SupportSet(right_hand=True,
+                                                     hand_normals=(None, (0.0, 0.0, 1.0)))
+    with pytest.raises(WblError, match="unit"):
+        SupportSet(hand_normals=(None, (0.0, 0.0, 2.0)))
+    with pytest.raises(WblError, match="pair"):
+        SupportSet(hand_normals=(None,))  # type: ignore[arg-type]
+
+
+def test_plan_pushes_are_mmcm_hands_on_rail_tops(driver: ScenarioDriver) -> None:
+    pushes = push_contacts(driver.plan)
+    assert [p.hand for p in pushes] == [1, 1, 0, 0]  # hu, hu: right; hd, hd: left
+    treads = driver.scene.scenario.treads
+    for p in pushes:
+        x, y, z = p.point
+        under = [t for t in treads if t.x_start <= x <= t.x_end]
+        assert abs(abs(y) - 0.40) < 1e-9 and y * (1 - 2 * p.hand) > 0
+        assert abs(z - (under[0].height + 0.90)) < 1e-9  # the rail top
+        assert p.normal == (0.0, 0.0, 1.0)
+
+
+def test_hand_box_lowest_point(driver: ScenarioDriver) -> None:
+    box = driver.hand_box
+    n = np.array([0.0, 0.0, 1.0])
+    # hanging hand: the end face, 0.055 m below the grasp site
+    assert np.allclose(box.lowest(np.eye(3), n), [0.0, 0.0, -0.055], atol=1e-4)
+    # hand turned fingers-sideways (about x by 90 deg): a 0.02 m half-width face
+    r = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    assert box.lowest(r, n)[2] == pytest.approx(-0.02, abs=1e-4)
+    gate = HandPushGate([PushContact(1, 1.0, 2.0, (0.0, -0.4, 0.9))], box, press=0.01)
+    assert np.allclose(gate.contact_target(gate.pushes[0], np.eye(3)), [0.0, -0.4, 0.945],
+                       atol=1e-4)
+
+
+def test_push_gate_waits_for_touch_and_descends() -> None:
+    box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
+    push = PushContact(0, 1.0, 2.0, (0.0, 0.4, 0.9))
+    gate = HandPushGate([push], box, press=0.01, descent=0.1, max_press=0.04)
+    assert gate.push_at(0, 1.5) is push and gate.push_at(1, 1.5) is None
+    assert gate.push_at(0, 2.0) is None
+    z = []
+    for _ in range(600):  # 0.6 s without a touch: never joins, descends at most 4 cm
+        joined, ref = gate.gate(push, False, False, np.eye(3), 1e-3)
+        assert not joined
+        z.append(float(ref.position[2]))
+    assert z[0] == pytest.approx(0.945, abs=1e-6)
+    assert z[-1] == pytest.approx(0.905, abs=1e-6) and np.all(np.diff(z) <= 0.0)
+    joined, _ = gate.gate(push, False, True, np.eye(3), 1e-3)
+    assert joined
+
+
+def test_approach_ends_on_the_contact_target_from_above() -> None:
+    box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
+    push = PushContact(1, 1.0, 2.0, (0.0, -0.4, 0.9))
+    gate = HandPushGate([push], box, press=0.01, lift=0.3, approach_s=0.4)
+    goal = gate.contact_target(push, np.eye(3))
+    plan_ref = FrameReference(np.array(push.point))  # the plan's move has arrived at p
+    com, vel = np.zeros(3), np.zeros(3)
+    before = gate.shape(1, 1.0 - 1e-6, plan_ref, np.eye(3), com, vel)
+    assert np.allclose(before.position, goal, atol=1e-4)
+    near = gate.shape(1, 0.95, plan_ref, np.eye(3), com, vel)
+    assert near.position[2] > goal[2] and near.velocity[2] < 0.0  # coming down onto it
+    free = FrameReference(np.array([0.0, -0.25, 0.58]))
+    assert gate.shape(1, 0.5, free, np.eye(3), com, vel) is free  # outside the windows
+
+
+def test_controller_push_is_unilateral_at_the_push_frame(driver: ScenarioDriver) -> None:
+    ctl = driver.controller
+    driver.initial_state()
+    ctl.set_support(PUSH)
+    contacts = ctl.qp.contacts
+    hand = [c for c in contacts if c.name == "right_hand"]
+    assert len(hand) == 1 and isinstance(hand[0], PointContact)
+    assert not hand[0].bilateral and np.allclose(hand[0].normal, [0.0, 0.0, 1.0])
+    assert hand[0].frame == ctl.push_frames[1]
+    c, lo, hi = hand[0].force_inequalities()
+    assert lo[4] == 0.0  # the normal force is never a pull
+    grasp = SupportSet(left_foot=False, right_foot=True, right_hand=True)
+    ctl.set_support(grasp)
+    assert [x for x in ctl.qp.contacts if x.name == "right_hand"][0].bilateral
+
+
+def test_ik_keeps_forearms_not_hands_off_the_rails(driver: ScenarioDriver) -> None:
+    obstacles = scene_obstacles(driver.scene)
+    rails = [o for o in obstacles if o.name.startswith("rail_")]
+    treads = [o for o in obstacles if o.name.startswith("tread_")]
+    assert rails and treads
+    assert not any(o.hands for o in rails) and all(o.hands for o in treads)
+    limit = driver.controller.ik.limits[-1]
+    m = driver.controller.ik.model
+    names = {(m.geom(a).name, m.geom(b).name) for a, b in limit.geom_id_pairs}
+    rail = rails[0].name
+    assert ("right_forearm", rail) in names or (rail, "right_forearm") in names
+    assert ("right_hand", rail) not in names and (rail, "right_hand") not in names
+    assert ("right_hand", treads[0].name) in names or (treads[0].name, "right_hand") in names
+
+
+def _run(driver: ScenarioDriver, duration: float | None) -> tuple[DriveResult, list[float]]:
+    joined: list[float] = []
+
+    def tick(d: mujoco.MjData, tau: float) -> None:
+        s = driver.controller.support
+        if s.right_hand and s.hand_normals[1] is not None:
+            joined.append(tau)
+
+    return driver.run(duration=duration, on_tick=tick), joined
+
+
+@pytest.mark.sim
+def test_huge_rise_step_pushes_on_the_rail() -> None:
+    """Step 0 (hu, lh_ah): the hind (right) hand lands on the rail top and pushes while the
+    left foot climbs 0.15 m onto tread 1. Measured: the hand joins the support on its touch at
+    0.79 s (planned contact 0.697 s) and pushes until the plan's release at 1.063 s; contact
+    mismatch 0.002 s, apex 0.555 m/s, length 0.557 m, landing (0.557, 0.105, 0.161); no QP
+    failure; no link but a hand or foot on a rail; torso tilt under 8 deg."""
+    driver = make_driver()
+    result, joined = _run(driver, 1.1)
+    assert not result.fell
+    assert result.qp_failures == 0
+    step0 = result.steps[0]
+    assert step0.measurement.k == 0
+    assert step0.landing_sole[2] == pytest.approx(0.15, abs=0.02)
+    assert 0.3 < step0.landing_sole[0] < 0.9
+    assert joined and min(joined) < 0.9 and max(joined) > 1.0
+    assert not [v for v in result.violations if v.step == 0 and v.monitor in ("contact", "fall")]
+    assert not [v for v in result.violations_of("relation", "contact_set") if v.step == 0]
+
+
+@pytest.mark.sim
+@pytest.mark.xfail(strict=False, reason=(
+    "measured: steps 0 and 2 (hu, right hand on the rail) push with contact mismatch 0.002 / "
+    "0.000 s and land on treads 1 and 3; step 1 (mu) overshoots (apex 0.962 m/s for 0.6, "
+    "contact mismatch 0.135 s) and the free left forearm touches rail_left_1 at 1.389 s; the "
+    "robot falls in step 3 at 3.36 s (torso tilt 30 deg); QP failures 0; CoM RMS 4.2 cm; the hd "
+    "steps (5, 7) are not reached"))
+def test_stairs_huge_walks_with_arm_contacts() -> None:
+    driver = make_driver()
+    result, _ = _run(driver, None)
+    assert not result.fell
+    assert result.qp_failures == 0
+    assert len(result.steps) == len(driver.plan.steps)
+    assert not result.violations_of("relation", "contact_set")
+    assert not result.violations_of("contact")
+    for rec in result.steps:
+        tread = driver.scene.scenario.treads[rec.to_tread]
+        assert tread.x_start <= rec.landing_sole[0] <= tread.x_end
+
+
+HD_FIRST = """name = "hd_first"
+description = "one huge drop after a flat step: the fore hand braces on the rail"
+seed = 0
+
+[[tread]]
+[[tread]]
+rise = 0.0
+[[tread]]
+rise = -0.15
+[[tread]]
+rise = 0.0
+[[tread]]
+rise = 0.0
+"""
+
+
+@pytest.mark.sim
+@pytest.mark.xfail(strict=False, reason=(
+    "measured: the fore (left) hand's reach forward to the rail of the dropped tread (point "
+    "(0.95, 0.4, 0.75), planned 1.082-1.681 s) starts in step 0 (mu) and tips the torso: 30 deg "
+    "at 0.98 s, before the touch. With the firm torso from 0.4 s before the push (instead of "
+    "0.1) and a 0.15 m lift (instead of 0.3) the hd step completes: the hand pushes from its "
+    "touch at 1.278 s to the release at 1.681 s, contact mismatch 0.086 s (> 0.05: the right "
+    "foot is down before the release), landing (1.174, -0.080, -0.111); step 2 then runs at "
+    "1.2 m/s (plan 0.8) and the robot falls at 2.32 s; those settings break stairs_huge's step 0 "
+    "(length 0.527 m) or step 2"))
+def test_huge_drop_step_braces_on_the_rail(tmp_path: Path) -> None:
+    path = tmp_path / "hd_first.toml"
+    path.write_text(HD_FIRST)
+    scenario = load_scenario(path)
+    commands = commands_from_steps(intended_steps(scenario, GRID))
+    assert [c.s.value for c in commands][1] == "lh_af"
+    driver = ScenarioDriver(build_scene(scenario), commands, GRID)
+    joined: list[float] = []
+
+    def tick(d: mujoco.MjData, tau: float) -> None:
+        s = driver.controller.support
+        if s.left_hand and s.hand_normals[0] is not None:
+            joined.append(tau)
+
+    result = driver.run(duration=1.8, on_tick=tick)
+    assert not result.fell
+    assert result.qp_failures == 0
+    assert joined
+    assert not [v for v in result.violations_of("relation", "contact_set") if v.step == 1]
+    assert not result.violations_of("contact")

@@ -1,0 +1,238 @@
+r"""Hand pushes of the MMCM steps (a hand on a side rail's top): the planned pushes, the
+grasp-site references around them and the touch gate.
+
+The planner (:mod:`wbl_mujoco.phase_space`) gives a rail contact as its point p on the rail top
+(world frame [m]), its interval :math:`[t_0, t_1)` and, around it, the hand's grasp-site
+reference: a minimum-jerk move from the free hand (CoM + offset) to p ending at :math:`t_0`, p
+held, and a move back from :math:`t_1`. Two things make that reference unfit for a push as is:
+the grasp site lies inside the hand box (:class:`HandBox`), and the hand's orientation is
+free, so which part of the box meets the rail changes with it; and the move to p rises from
+below the rail and from inside it. With the contact normal n (+z on a rail top), o(R) the
+vector from the site to the box's lowest point along n at the hand's current rotation R
+(:meth:`HandBox.lowest`) and the press depth d [m]:
+
+- in contact the site target is :math:`p - o(R) - d\,n` (the lowest point pressed d into the
+  rail top);
+- over the approach :math:`[t_0 - T, t_0)`, with :math:`u = (t - t_0 + T)/T`,
+
+  .. math:: r(t) = r_{plan}(t) - (o(R) + d\,n)\,s(u) + h \sin^2(\pi u)\,n
+
+  (s the minimum-jerk blend, h the lift [m]): the hand rises over the rail and comes down on it
+  along −n;
+- over the departure :math:`[t_1, t_1 + T)`, from the contact target g to the free hand f(t)
+  (CoM + the planner's offset), per axis a minimum-jerk blend, the lateral one (off the rail)
+  over the first half, the forward one over the last 3/4, plus a lift :math:`h_d \sin^2(\pi
+  u)\,n`: the plan's straight move back would drag the hand, at the rail's height, into the
+  next tread's rail end and post ahead of it;
+- the touch gate: a planned push joins the QP's support only once MuJoCo reports that hand
+  touching a rail (a unilateral contact the hand has not made pushes on nothing). Until then the
+  site target keeps descending along −n at ``descent`` [m/s] from :math:`p - o(R) - d\,n`, at
+  most ``max_press`` [m] deeper. There is no timeout: a push never joins without a touch.
+
+The driver adds the velocity of the shaping terms to the plan's hand velocity.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wbl_mujoco.control.references import FrameReference
+from wbl_mujoco.control.step_plan import min_jerk
+from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.phase_space import Plan
+from wbl_mujoco.phase_space.hands import HAND_OFFSET
+from wbl_mujoco.robot.model import GRASP_SITES, HAND_BODIES
+from wbl_mujoco.spec.vocabulary import Mode
+
+RAIL_NORMAL = (0.0, 0.0, 1.0)
+"""Contact normal of a push on a rail top (world frame)."""
+
+
+@dataclass(frozen=True)
+class PushContact:
+    """A planned hand push: hand (0 left, 1 right) on ``point`` [m] (world) for plan time
+    t in [t0, t1) [s], surface normal ``normal`` (unit, world)."""
+
+    hand: int
+    t0: float
+    t1: float
+    point: tuple[float, float, float]
+    normal: tuple[float, float, float] = RAIL_NORMAL
+
+
+def push_contacts(plan: Plan) -> tuple[PushContact, ...]:
+    """The plan's hand contacts made in MMCM steps (pushes on a rail top, normal +z); the hand
+    contacts of other modes (the PM's handle grasp) are not pushes."""
+    starts = [s.t_start for s in plan.steps]
+    out = []
+    for c in plan.contact_schedule:
+        if c.limb not in HAND_BODIES or not plan.steps:
+            continue
+        k = max(bisect.bisect_right(starts, 0.5 * (c.t0 + c.t1)) - 1, 0)
+        if plan.steps[k].command.p is Mode.MMCM:
+            out.append(PushContact(HAND_BODIES.index(c.limb), float(c.t0), float(c.t1),
+                                   (float(c.position[0]), float(c.position[1]),
+                                    float(c.position[2]))))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class HandBox:
+    """The hand's box geom seen from the grasp site, in the hand body's frame [m]:
+    ``center`` (3,) box centre minus site, ``half`` (3,) half extents."""
+
+    center: tuple[float, float, float]
+    half: tuple[float, float, float]
+
+    @classmethod
+    def from_model(cls, model: mujoco.MjModel, prefix: str = "robot/") -> HandBox:
+        """Measured on the left hand (both hands alike)."""
+        site = model.site(prefix + GRASP_SITES[0])
+        body = int(model.site_bodyid[site.id])
+        boxes = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body
+                 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX]
+        if not boxes:
+            raise WblError(f"hand body of site {site.name!r} has no box geom")
+        g = boxes[0]
+        c = model.geom_pos[g] - model.site_pos[site.id]
+        h = model.geom_size[g]
+        return cls((float(c[0]), float(c[1]), float(c[2])), (float(h[0]), float(h[1]),
+                                                               float(h[2])))
+
+    def lowest(self, rotation: np.ndarray, normal: np.ndarray, softness: float = 0.1
+               ) -> np.ndarray:
+        r"""World vector (3,) [m] from the grasp site to the box's lowest point along n, for
+        the hand rotation R (3, 3) (body to world): :math:`R\,(c - h \odot
+        \tanh(R^\top n / \epsilon))`, a face centre when a face is square to n and, smoothed
+        over ``softness`` ε, an edge or corner otherwise."""
+        return rotation @ self.lowest_local(rotation, normal, softness)
+
+    def lowest_local(self, rotation: np.ndarray, normal: np.ndarray, softness: float = 0.1
+                     ) -> np.ndarray:
+        """The same vector in the hand's frame (the grasp site's axes) [m]."""
+        q = rotation.T @ normal
+        return np.asarray(self.center) - np.asarray(self.half) * np.tanh(q / softness)
+
+
+class HandPushGate:
+    """Grasp-site references around planned pushes and their touch gate (module docstring).
+
+    Args:
+        pushes: the plan's pushes (:func:`push_contacts`).
+        box: the hand box (:meth:`HandBox.from_model`).
+        press: d [m]. lift: h [m] of the approach; depart_lift: of the departure.
+        approach_s: T [s]. descent: [m/s]. max_press: [m].
+    """
+
+    def __init__(self, pushes: Sequence[PushContact], box: HandBox, press: float = 0.01,
+                 lift: float = 0.3, approach_s: float = 0.4, descent: float = 0.1,
+                 max_press: float = 0.04, depart_lift: float = 0.1) -> None:
+        if approach_s <= 0.0 or descent < 0.0 or max_press < 0.0:
+            raise WblError("HandPushGate: need approach_s > 0, descent >= 0, max_press >= 0")
+        self.pushes = tuple(pushes)
+        self.box = box
+        self.press = float(press)
+        self.lift = float(lift)
+        self.depart_lift = float(depart_lift)
+        self.approach_s = float(approach_s)
+        self.descent = float(descent)
+        self.max_press = float(max_press)
+        self._wait = [0.0, 0.0]
+
+    def push_at(self, hand: int, tau: float) -> PushContact | None:
+        """The push of ``hand`` planned at plan time τ [s], if any."""
+        for p in self.pushes:
+            if p.hand == hand and p.t0 <= tau < p.t1:
+                return p
+        return None
+
+    def _offset(self, push: PushContact, rotation: np.ndarray) -> np.ndarray:
+        """Site target minus contact point: −o(R) − d n [m]."""
+        n = np.asarray(push.normal)
+        return -self.box.lowest(rotation, n) - self.press * n
+
+    def near(self, hand: int, tau: float, before: float | None = None,
+             after: float | None = None) -> bool:
+        """τ lies in a push of ``hand``, less than ``before`` [s] before it or ``after`` [s]
+        after it (default both: the approach window ``approach_s``)."""
+        T = self.approach_s
+        lead = T if before is None else before
+        tail = T if after is None else after
+        return any(p.hand == hand and p.t0 - lead <= tau < p.t1 + tail for p in self.pushes)
+
+    def contact_target(self, push: PushContact, rotation: np.ndarray) -> np.ndarray:
+        """Site target in contact for hand rotation R: p − o(R) − d n [m]."""
+        return np.asarray(push.point) + self._offset(push, rotation)
+
+    def shape(self, hand: int, tau: float, ref: FrameReference, rotation: np.ndarray,
+              com: np.ndarray, com_vel: np.ndarray) -> FrameReference:
+        """The free hand's reference at τ, reshaped within ``approach_s`` before a push of
+        ``hand`` (the approach) or after its end (the departure), see the module docstring;
+        ``rotation``: the hand's current rotation R; ``com``, ``com_vel``: the CoM reference
+        c (3,) [m], ċ [m/s] (the free hand f = c + o_h, o_h the planner's free-hand offset).
+        Otherwise ``ref``."""
+        T = self.approach_s
+        for p in self.pushes:
+            if p.hand != hand:
+                continue
+            n = np.asarray(p.normal)
+            if p.t0 - T <= tau < p.t0:
+                u = (tau - p.t0 + T) / T
+                s, ds, _ = min_jerk(u)
+                off = self._offset(p, rotation)
+                b = math.sin(math.pi * u) ** 2
+                db = math.pi * math.sin(2.0 * math.pi * u)
+                vel = ref.velocity.copy()
+                vel[:3] += (off * ds + self.lift * db * n) / T
+                return FrameReference(ref.position + off * s + self.lift * b * n, ref.rotation,
+                                      vel)
+            if p.t1 <= tau < p.t1 + T:
+                u = (tau - p.t1) / T
+                free = np.asarray(com) + np.asarray(HAND_OFFSET[hand])
+                dfree = np.asarray(com_vel, dtype=float)
+                goal = self.contact_target(p, rotation)
+                keep = np.zeros(3)  # the share of the contact target, per axis
+                dkeep = np.zeros(3)
+                for a, (w0, w1) in enumerate(((0.25, 1.0), (0.0, 0.5), (0.0, 1.0))):
+                    sa, dsa, _ = min_jerk((u - w0) / (w1 - w0))
+                    keep[a], dkeep[a] = 1.0 - sa, -dsa / ((w1 - w0) * T)
+                b = math.sin(math.pi * u) ** 2
+                db = math.pi * math.sin(2.0 * math.pi * u) / T
+                pos = free + keep * (goal - free) + self.depart_lift * b * n
+                vel = np.zeros(6)
+                vel[:3] = dfree + dkeep * (goal - free) - keep * dfree + self.depart_lift * db * n
+                return FrameReference(pos, ref.rotation, vel)
+        return ref
+
+    def gate(self, push: PushContact, active: bool, touching: bool, rotation: np.ndarray,
+             dt: float) -> tuple[bool, FrameReference]:
+        """Whether the planned ``push`` is in the support this tick (already active, or the hand
+        touches), and the site reference of a hand still waiting (descending onto the rail);
+        ``rotation``: the hand's current rotation R."""
+        h = push.hand
+        n = np.asarray(push.normal)
+        if active or touching:
+            self._wait[h] = 0.0
+            return True, FrameReference(self.contact_target(push, rotation))
+        depth = self.descent * self._wait[h]
+        self._wait[h] += dt
+        vel = np.zeros(6)
+        if depth >= self.max_press:
+            depth = self.max_press
+        else:
+            vel[:3] = -self.descent * n
+        return False, FrameReference(self.contact_target(push, rotation) - depth * n, np.eye(3),
+                                     vel)
+
+    def release(self, hand: int) -> None:
+        """Forget a waiting hand's descent (its planned push ended or has joined)."""
+        self._wait[hand] = 0.0
+
+    def __repr__(self) -> str:
+        return f"HandPushGate({len(self.pushes)} pushes, press={self.press}, lift={self.lift})"
