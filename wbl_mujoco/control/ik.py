@@ -82,11 +82,14 @@ class BoxObstacle:
         name: geom name in the IK model (must not clash with robot names).
         center: box centre in the world [m].
         half_size: half extents along the world axes [m].
+        hands: the hands keep clear of it too (False: only the forearms, e.g. a handrail a
+            hand pushes on).
     """
 
     name: str
     center: tuple[float, float, float]
     half_size: tuple[float, float, float]
+    hands: bool = True
 
 
 HAND_COLLISION_GEOMS = ("hand", "forearm")
@@ -124,7 +127,9 @@ class ReferenceIK:
         collision_margin: minimum distance between the legs [m].
         obstacle_margin: minimum distance between the hands/forearms and each obstacle [m]
             (None: ``collision_margin``).
-        obstacles: static boxes (stairs) the hands and forearms must keep clear of.
+        obstacles: static boxes (stairs) the forearms, and the hands unless a box says
+            otherwise (:attr:`BoxObstacle.hands`: a handrail a hand pushes on), must keep
+            clear of.
     """
 
     def __init__(
@@ -184,11 +189,16 @@ class ReferenceIK:
             ),
         ]
         if obstacles:
-            arms = [f"{side}_{n}" for side in SIDES for n in HAND_COLLISION_GEOMS]
+            forearms = [f"{side}_{HAND_COLLISION_GEOMS[1]}" for side in SIDES]
+            pairs = [(forearms, [box.name for box in obstacles])]
+            hand_boxes = [box.name for box in obstacles if box.hands]
+            if hand_boxes:
+                pairs.append(([f"{side}_{HAND_COLLISION_GEOMS[0]}" for side in SIDES],
+                              hand_boxes))
             margin = collision_margin if obstacle_margin is None else obstacle_margin
             self.limits.append(DisplacementCollisionLimit(
                 self.model,
-                geom_pairs=[(arms, [box.name for box in obstacles])],
+                geom_pairs=pairs,
                 minimum_distance_from_collisions=margin,
                 collision_detection_distance=margin + 0.08,
             ))
