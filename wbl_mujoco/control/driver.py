@@ -75,7 +75,7 @@ from wbl_mujoco.phase_space import (
     plan_steps,
 )
 from wbl_mujoco.phase_space.errors import PlanError
-from wbl_mujoco.robot.model import FOOT_BODIES, HAND_BODIES, JOINT_NAMES, NV
+from wbl_mujoco.robot.model import FOOT_BODIES, HAND_BODIES, JOINT_NAMES, NV, SIDES
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
 from wbl_mujoco.world.scenario import Tread
@@ -150,6 +150,25 @@ freely (measured: pelvis yaw swinging by +/-40 deg, an arm then hits the handrai
 YAW_IK_COST = 5.0
 """mink posture cost of :data:`YAW_JOINTS` in the reference IK (default 0.1), for the same
 null space: without it the IK reference itself drifts to the hip-yaw limits on long steps."""
+
+ARM_POSTURE_WEIGHTS = {"shoulder_pitch": 0.5, "shoulder_roll": 10.0, "shoulder_yaw": 10.0,
+                       "elbow": 10.0}
+"""QP posture weight of each arm joint (both arms), instead of the walking posture weight
+(``gains.posture_weight`` 0.05): a free arm tracks the reference IK's joints (its hand hanging
+at the planner's free-hand offset, clear of the rails by the IK's obstacle margin) instead of
+serving the dominant CoM task (weight 1000) as a balance mass. The shoulder pitch keeps a soft
+weight: a fore-aft swing of the arm, which stays in its sagittal plane clear of the rails,
+still helps balance the stop's closing swing.
+
+Measured on human_appears (``wbl run``; the automaton stops on tread 2), before -> after: with
+0.05 on every arm joint the right arm swings out and forward in the stop (right shoulder pitch
+-0.52 to +1.01 rad, roll -0.27 to +0.26, elbow to -1.12; right hand up to 0.36 m right of the
+CoM and 0.35 m ahead of its reference), the forearm touches the rail at 2.40 s and the hand the
+rail at 2.72 s; with these weights the right shoulder roll stays in [-0.15, 0.00], the hand
+0.21-0.31 m right of the CoM, and the arms' clearance from rails and posts is >= 4.5 cm. A
+weight of 3 or 10 on every arm joint, shoulder pitch included, keeps the arms off the rails
+but the unbalanced closing swing of the stop lands the foot at 0.20 m with 0.10-0.13 s of
+bouncing (contact_set mismatch)."""
 
 STOP_COM_HEIGHT = 0.80
 """CoM height [m] above the stance sole the final stop rises to during the closing swing
@@ -304,21 +323,33 @@ class DriveResult:
         return "\n".join(lines)
 
 
+def _capsule_box(m: mujoco.MjModel, g: int) -> tuple[float, float, float]:
+    """Half extents [m] along the world axes of the bounding box of static capsule ``g``
+    (axis a = the geom's z axis, half length h, radius r: |a_i| h + r)."""
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, m.geom_quat[g])
+    axis = np.abs(rot.reshape(3, 3)[:, 2])
+    radius, half = float(m.geom_size[g][0]), float(m.geom_size[g][1])
+    ext = axis * half + radius
+    return (float(ext[0]), float(ext[1]), float(ext[2]))
+
+
 def scene_obstacles(scene: Scene) -> tuple[BoxObstacle, ...]:
-    """The scene's tread boxes and handrails (capsules along x, as their bounding boxes) as IK
-    obstacles: the hands and forearms keep clear of the treads, the forearms of the rails (the
-    hands push on the rails in MMCM steps, :mod:`~wbl_mujoco.control.hand_push`)."""
+    """The scene's tread boxes, handrails and rail posts (capsules, as their bounding boxes) as
+    IK obstacles: the hands and forearms keep clear of the treads; the rails and posts are push
+    surfaces (:attr:`BoxObstacle.hands` False): the forearms keep clear of them, a hand only
+    when it has no planned push near (the hands push on the rails in MMCM steps,
+    :mod:`~wbl_mujoco.control.hand_push`; :meth:`ReferenceIK.exempt_hand`)."""
     out = []
     m = scene.model
     for g in range(m.ngeom):
         name = m.geom(g).name
         if name.startswith("tread_") and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
             out.append(BoxObstacle(name, tuple(m.geom_pos[g]), tuple(m.geom_size[g])))
-        elif (name.startswith(("rail_left_", "rail_right_"))
+        elif (name.startswith(("rail_left_", "rail_right_", "rail_post_"))
               and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE):
-            radius, half = float(m.geom_size[g][0]), float(m.geom_size[g][1])
-            out.append(BoxObstacle(name, tuple(m.geom_pos[g]),
-                                   (half + radius, radius, radius), hands=False))
+            out.append(BoxObstacle(name, tuple(m.geom_pos[g]), _capsule_box(m, g),
+                                   hands=False))
     return tuple(out)
 
 
@@ -366,6 +397,7 @@ class ScenarioDriver:
         switch_window: see :data:`SWITCH_WINDOW`.
         touchdown_gate: switch contacts on measured touchdown (:class:`TouchdownGate`).
         regularise_yaw: see :data:`YAW_POSTURE_WEIGHT`, :data:`YAW_IK_COST`.
+        regularise_arms: see :data:`ARM_POSTURE_WEIGHTS`.
         stop_height: CoM height of the final stop (:data:`STOP_COM_HEIGHT`), None: the plan's.
         hook: the executive (:class:`StepHook`); its :class:`Replan` replaces the plan during
             the run (only with the real-time plan clock: τ = t).
@@ -385,6 +417,7 @@ class ScenarioDriver:
         switch_window: float = SWITCH_WINDOW,
         touchdown_gate: bool = True,
         regularise_yaw: bool = True,
+        regularise_arms: bool = True,
         stop_height: float | None = STOP_COM_HEIGHT,
         hook: StepHook | None = None,
         waits: Mapping[int, float] | None = None,
@@ -406,8 +439,17 @@ class ScenarioDriver:
         self.model = scene.model
         self.controller = WholeBodyController(self.model, ROBOT_PREFIX, gains or WALK_GAINS,
                                               obstacles=scene_obstacles(scene))
+        self._posture_weight = np.full(len(JOINT_NAMES), self.controller.gains.posture_weight)
+        self._arm_weight = self._posture_weight.copy()
         if regularise_yaw:
             self._regularise_yaw()
+        if regularise_arms:
+            for j, name in enumerate(JOINT_NAMES):
+                for joint, w in ARM_POSTURE_WEIGHTS.items():
+                    if name in (f"{side}_{joint}" for side in SIDES):
+                        self._arm_weight[j] = w
+        self._arm_free: tuple[bool, bool] | None = None
+        self._set_arm_weights((True, True))
         self.touchdown_gate = touchdown_gate
         self.make_clock = clock or RealTimeClock
         self.switch_window = switch_window
@@ -430,15 +472,28 @@ class ScenarioDriver:
 
     def _regularise_yaw(self) -> None:
         ctl = self.controller
-        weight = np.full(len(JOINT_NAMES), ctl.gains.posture_weight)
         for name in YAW_JOINTS:
-            weight[JOINT_NAMES.index(name)] = YAW_POSTURE_WEIGHT
-        ctl.posture_task.set_weight(weight)
+            self._posture_weight[JOINT_NAMES.index(name)] = YAW_POSTURE_WEIGHT
         ik_model = ctl.ik.model
         cost = np.full(ik_model.nv, 0.1)
         for name in YAW_JOINTS:
             cost[ik_model.joint(name).dofadr[0]] = YAW_IK_COST
         ctl.ik.posture_task.set_cost(cost)
+
+    def _set_arm_weights(self, free: tuple[bool, bool]) -> None:
+        """QP posture weights: :data:`ARM_POSTURE_WEIGHTS` on the arm of each free hand, the
+        walking posture weight on an arm around its planned push (its hand task leads there,
+        :data:`PUSH_HAND_WEIGHT`)."""
+        if free == self._arm_free:
+            return
+        self._arm_free = free
+        weight = self._posture_weight.copy()
+        for i, side in enumerate(SIDES):
+            if free[i]:
+                arm = [j for j, n in enumerate(JOINT_NAMES) if n.startswith(f"{side}_")
+                       and n.removeprefix(f"{side}_") in ARM_POSTURE_WEIGHTS]
+                weight[arm] = self._arm_weight[arm]
+        self.controller.posture_task.set_weight(weight)
 
     def _standing_height(self) -> float:
         """Pelvis height above the soles at the ``home`` keyframe [m]."""
@@ -663,7 +718,9 @@ class ScenarioDriver:
         near = [pg.near(i, tau) for i in range(2)]
         firm = any(pg.near(i, tau, PUSH_TORSO_LEAD, PUSH_TORSO_TAIL) for i in range(2))
         ctl.torso_task.set_weight(PUSH_TORSO_WEIGHT if firm else ctl.gains.torso_weight)
+        self._set_arm_weights((not near[0], not near[1]))
         for i in range(2):
+            ctl.ik.exempt_hand(i, near[i])
             ctl.hand_tasks[i].set_weight(PUSH_HAND_WEIGHT if near[i] else ctl.gains.hand_weight)
             rot = self.data.xmat[ctl.index.hand_bodies[i]].reshape(3, 3)
             push = pg.push_at(i, tau) if flags[i] else None

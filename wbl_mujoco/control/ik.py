@@ -11,8 +11,10 @@ the pelvis orientation (level, with the torso target's heading: :math:`R_{pelvis
 R_z(\psi_{torso})`) and a posture (the ``home`` keyframe). One collision limit keeps the two
 legs apart (thigh, shank and foot geoms of one leg against those of the other); when the caller
 passes the scene's static boxes (:class:`BoxObstacle`, e.g. stair treads; added as world geoms,
-so no dof), a second one keeps the hands and forearms clear of them by its own margin. The
-result (q_ref, v_ref = Δq/dt) feeds the QP's posture task.
+so no dof), a second one keeps the hands and forearms clear of them by its own margin. A box a
+hand may push on (:attr:`BoxObstacle.hands` False: a handrail) has one limit per hand, which the
+caller lifts for a hand with a planned push (:meth:`ReferenceIK.exempt_hand`); every other hand
+keeps clear of it too. The result (q_ref, v_ref = Δq/dt) feeds the QP's posture task.
 """
 
 from __future__ import annotations
@@ -82,8 +84,9 @@ class BoxObstacle:
         name: geom name in the IK model (must not clash with robot names).
         center: box centre in the world [m].
         half_size: half extents along the world axes [m].
-        hands: the hands keep clear of it too (False: only the forearms, e.g. a handrail a
-            hand pushes on).
+        hands: the hands always keep clear of it too (False: a surface a hand pushes on, e.g.
+            a handrail: a hand keeps clear of it unless :meth:`ReferenceIK.exempt_hand` lifts
+            that hand's limit around a planned push).
     """
 
     name: str
@@ -127,9 +130,9 @@ class ReferenceIK:
         collision_margin: minimum distance between the legs [m].
         obstacle_margin: minimum distance between the hands/forearms and each obstacle [m]
             (None: ``collision_margin``).
-        obstacles: static boxes (stairs) the forearms, and the hands unless a box says
-            otherwise (:attr:`BoxObstacle.hands`: a handrail a hand pushes on), must keep
-            clear of.
+        obstacles: static boxes (stairs, handrails) the forearms and the hands must keep
+            clear of; a hand exempted by :meth:`exempt_hand` may touch the push surfaces
+            (:attr:`BoxObstacle.hands` False).
     """
 
     def __init__(
@@ -188,6 +191,8 @@ class ReferenceIK:
                 collision_detection_distance=collision_margin + 0.08,
             ),
         ]
+        self.hand_push_limits: list[DisplacementCollisionLimit | None] = [None, None]
+        self.hands_exempt = [False, False]
         if obstacles:
             forearms = [f"{side}_{HAND_COLLISION_GEOMS[1]}" for side in SIDES]
             pairs = [(forearms, [box.name for box in obstacles])]
@@ -202,6 +207,17 @@ class ReferenceIK:
                 minimum_distance_from_collisions=margin,
                 collision_detection_distance=margin + 0.08,
             ))
+            push_boxes = [box.name for box in obstacles if not box.hands]
+            if push_boxes:
+                self.hand_push_limits = [
+                    DisplacementCollisionLimit(
+                        self.model,
+                        geom_pairs=[([f"{side}_{HAND_COLLISION_GEOMS[0]}"], push_boxes)],
+                        minimum_distance_from_collisions=margin,
+                        collision_detection_distance=margin + 0.08,
+                    )
+                    for side in SIDES
+                ]
         self._v = np.zeros(self.model.nv)
         self.failures = 0
 
@@ -209,6 +225,19 @@ class ReferenceIK:
         """Restart the IK at Pinocchio configuration ``q`` (29,); posture target stays home."""
         self.configuration.update(self.state_map.q_to_mujoco(q))
         self._v[:] = 0.0
+
+    def exempt_hand(self, side: int, exempt: bool) -> None:
+        """Let hand ``side`` (0 left, 1 right) touch the push surfaces (handrails) while
+        ``exempt`` (around its planned push); otherwise it keeps the obstacle margin from them
+        like the forearms do."""
+        self.hands_exempt[side] = bool(exempt)
+
+    def active_limits(self) -> list:
+        """The limits of the next IK step: configuration, velocity, legs, obstacles, and the
+        push-surface limit of each hand not exempted."""
+        return self.limits + [lim for lim, ex in zip(self.hand_push_limits, self.hands_exempt,
+                                                     strict=True)
+                              if lim is not None and not ex]
 
     def _se3(self, position: np.ndarray, rotation: np.ndarray) -> mink.SE3:
         return mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
@@ -265,7 +294,7 @@ class ReferenceIK:
                 dt,
                 self.solver,
                 damping=self.damping,
-                limits=self.limits,
+                limits=self.active_limits(),
             )
             self.configuration.integrate_inplace(vel, dt)
             self._v[:] = vel

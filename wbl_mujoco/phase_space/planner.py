@@ -43,6 +43,9 @@ def safe_x(tread: Tread, x: float, p: PlannerParams) -> float:
 def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
     if not commands:
         raise PlanError("no steps to plan")
+    if commands[-1].p in (Mode.PM, Mode.SLM):
+        raise PlanError(f"the last step {commands[-1].k} is a {commands[-1].p} step: a swing "
+                        "or a stop needs the step after it (its landing, its relaunch)")
     for i, c in enumerate(commands):
         if c.k != i:
             raise PlanError(f"step commands must be numbered 0..K-1; position {i} has k={c.k}")

@@ -34,7 +34,7 @@ from wbl_mujoco.phase_space import KeyframeGrid, Plan, PlannerParams, StepComman
 from wbl_mujoco.run.deciders import Decider
 from wbl_mujoco.run.perception import KeyframeRule, Move, sense_ahead, sensed_move, tread_at
 from wbl_mujoco.run.trace import DiscreteStep
-from wbl_mujoco.spec.vocabulary import Mode
+from wbl_mujoco.spec.vocabulary import EnvAction, Mode
 from wbl_mujoco.world.scene import Scene
 from wbl_mujoco.world.sensing import TerrainSensor
 
@@ -132,6 +132,8 @@ class Executive:
             return ()
         moves = sense_ahead(self.sensor, data, self.treads, cur, self.rule,
                             max_moves=HORIZON_MOVES + 1)
+        while moves and moves[-1].e in (EnvAction.SC, EnvAction.HA):  # see _look_ahead
+            moves.pop()
         self.commands = tuple(self._commands(moves, 0, self.decider.fork()))
         self._open_waits()
         return self.commands
@@ -191,8 +193,12 @@ class Executive:
         move, rule = self._committed
         ahead = sense_ahead(self.sensor, data, self.treads, move.from_tread, rule,
                             first=move, max_moves=HORIZON_MOVES + 1)[1:]
+        # the planner ends a plan on a normal step: a swing or stop at the end of what the
+        # sensor sees waits until the move after it is seen
+        while ahead and ahead[-1].e in (EnvAction.SC, EnvAction.HA):
+            ahead.pop()
         new = self.commands[:k + 1] + tuple(self._commands(ahead, k + 1, self.decider.fork()))
-        if new == self.commands:
+        if new[-1].p in (Mode.PM, Mode.SLM) or new == self.commands:
             return None
         self.commands = new
         return self._replan(k, why)
