@@ -3,8 +3,9 @@
 One :class:`Job` is one closed-loop run (a scenario file, an optional seed that replaces the
 file's, a planner). :func:`run_job` is the whole job in one process: it loads the file, runs
 :func:`~wbl_mujoco.run.closed_loop.run_scenario` and returns a JSON-able row, so the same
-function serves the process pool and Ray. A run that cannot start (bad file, plan error) is a
-row with ``error`` set, not a crash of the suite.
+function serves the process pool and Ray. A run that cannot start (bad file, plan error) or
+that raises is a row with ``error`` set (an internal error names the exception), not a crash of
+the suite.
 """
 
 from __future__ import annotations
@@ -60,6 +61,9 @@ def run_job(job: Job) -> dict[str, Any]:
     except WblError as exc:
         row.update({"scenario": job.label, "planner": job.planner, "passed": False,
                     "error": str(exc)})
+    except Exception as exc:  # a bug in one run is that row's failure, not the suite's
+        row.update({"scenario": job.label, "planner": job.planner, "passed": False,
+                    "error": f"internal error: {type(exc).__name__}: {exc}"})
     row["job_wall_s"] = time.perf_counter() - t0
     return row
 
