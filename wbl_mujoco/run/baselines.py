@@ -16,11 +16,12 @@ from __future__ import annotations
 import dataclasses
 from types import MappingProxyType
 
+from wbl_mujoco.exceptions import ScenarioError
 from wbl_mujoco.phase_space import KeyframeGrid, StepCommand
 from wbl_mujoco.phase_space.commands import DEFAULT_ACTION
-from wbl_mujoco.spec.vocabulary import MODE_OF_ACTION, EnvAction, SysAction
+from wbl_mujoco.spec.vocabulary import MODE_OF_ACTION, EnvAction, Keyframe, SysAction
 from wbl_mujoco.world.scenario import Scenario
-from wbl_mujoco.world.steps import intended_steps
+from wbl_mujoco.world.steps import rise_class
 
 OPEN_LOOP_TABLE = DEFAULT_ACTION
 """e -> s of the open-loop plan (a valid answer for each action; it only ever sees rises)."""
@@ -42,11 +43,21 @@ def nominal_world(scenario: Scenario) -> Scenario:
 
 
 def open_loop_commands(scenario: Scenario, grid: KeyframeGrid) -> tuple[StepCommand, ...]:
-    """The open-loop baseline's commands (module docstring) and the treads they are planned
-    on are ``nominal_world(scenario).treads``."""
+    """The open-loop baseline's commands: one step onto each next tread of
+    ``nominal_world(scenario)`` (the treads they are planned on) with the rise class of the
+    map, the nominal apex-velocity level and the step-length level of the tread's length, and
+    s from :data:`OPEN_LOOP_TABLE`. The environment's keyframe rule is not applied: this plan is
+    not an environment move, and without the events it may not be an admissible one."""
+    world = nominal_world(scenario)
+    v = grid.nominal.v
     out = []
-    for st in intended_steps(nominal_world(scenario), grid):
-        s = OPEN_LOOP_TABLE[st.e]
-        out.append(StepCommand(st.k, st.e, st.q, s, MODE_OF_ACTION[s], st.from_tread,
-                               st.to_tread))
+    for j in range(1, len(world.treads)):
+        t = world.treads[j]
+        level = grid.level_of_step_length(t.length)
+        if level is None:
+            raise ScenarioError(f"{scenario.source}: tread {j}.length: range: length "
+                                f"{t.length:g} m is outside every step-length cell")
+        e = rise_class(t.rise)
+        s = OPEN_LOOP_TABLE[e]
+        out.append(StepCommand(j - 1, e, Keyframe(v, level), s, MODE_OF_ACTION[s], j - 1, j))
     return tuple(out)

@@ -360,7 +360,9 @@ def run_scenario(
         driver = ScenarioDriver(scene, commands, grid, params, hook=executive, waits=waits,
                                 plan_treads=plan_treads)
     except PlanError as exc:  # a valid scenario the planner cannot plan: its failure, exit 1
-        v = Violation("planner", "plan", Kind.GUARANTEE, 0, 0.0, {},
+        # the continuous layer cannot realise the discrete steps: a relation failure (not a
+        # spec guarantee: the automaton's steps are fine)
+        v = Violation("planner", "plan", Kind.RELATION, 0, 0.0, {},
                       f"cannot plan the first {len(commands)} steps: {exc}")
         return RunReport(scenario.name, planner, (), (v,), False, False, 0, math.nan,
                          math.nan, 0.0, 0.0, math.nan, math.nan)
@@ -389,7 +391,7 @@ def run_scenario(
                 extra.append(Violation("spec", ",".join(exc.clauses) or "env", Kind.ASSUMPTION,
                                        k, float(driver.data.time), {}, str(exc)))
             except PlanError as exc:
-                extra.append(Violation("planner", "plan", Kind.GUARANTEE,
+                extra.append(Violation("planner", "plan", Kind.RELATION,
                                        len(driver.commands), float(driver.data.time), {},
                                        f"replanning failed: {exc}"))
         finally:

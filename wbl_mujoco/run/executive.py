@@ -166,10 +166,17 @@ class Executive:
 
     def _boundary(self, k: int, data: mujoco.MjData) -> Replan | None:
         t = float(data.time)
-        cur = self._stance_tread(data)
-        sensed = self.sensor.sense(data) if cur is not None else None
-        move = sensed_move(sensed, cur, self.treads, self.rule) if sensed is not None else None
         planned = self.commands[k]
+        # the step starts where the previous one ended; sensed from the measured stance when
+        # the robot stands there, from that tread otherwise (a late or short landing: the
+        # relation monitor judges the landing, the chain of treads stays the plan's)
+        cur = planned.from_tread
+        if self._stance_tread(data) == cur:
+            sensed = self.sensor.sense(data)
+        else:
+            tread = self.treads[cur]
+            sensed = self.sensor.sense(data, tread.x_center, tread.height)
+        move = sensed_move(sensed, cur, self.treads, self.rule) if sensed is not None else None
         if move is None:  # nothing sensible to sense (off the map): keep the plan's move
             move = Move(planned.e, planned.q, planned.from_tread, planned.to_tread)
         s, p = self.decider.react(move.e, move.q)
