@@ -200,13 +200,13 @@ class _Recorder:
         t = float(d.time)
         drv = self.driver
         if self.log is not None:
-            self._log_discrete(t)
+            self.flush(t)
             if self.ticks % LOG_EVERY == 0:
                 self._log_state(d, t, tau)
             if self.ticks % TF_EVERY == 0:
                 for b, name in zip(self.bodies, self.names, strict=True):
                     self.log.frame_transform(t, "world", name, d.xpos[b], d.xquat[b])
-        violations = getattr(drv, "violations", [])
+        violations = drv.violations
         if len(violations) > self.n_violations:
             self.status = f"{violations[-1].monitor} {violations[-1].clause}"
         if self.video is not None and self.video.due(t):
@@ -217,7 +217,8 @@ class _Recorder:
             self.video.capture(d, f"{self.scenario}  t={t:5.2f} s  {step}  monitors: "
                                   f"{self.status}")
 
-    def _log_discrete(self, t: float) -> None:
+    def flush(self, t: float) -> None:
+        """Log the discrete events (decisions, finished steps, monitor events) not yet logged."""
         log = self.log
         assert log is not None
         ex = self.executive
@@ -235,7 +236,7 @@ class _Recorder:
                 step = DiscreteStep(c.k, c.e, c.q, c.s, c.p)
                 log.write("/automaton", t, dict(k=c.k, t=t, state=-1, **step.valuation()))
                 self.n_decisions += 1
-        records = getattr(self.driver, "records", [])
+        records = self.driver.records
         grid = self.driver.grid
         for rec in records[self.n_records:]:
             m = rec.measurement
@@ -247,7 +248,7 @@ class _Recorder:
                 step_length=float("nan") if m.step_length is None else m.step_length,
                 v_cell=[cell.v_lo, cell.v_hi], l_cell=[cell.l_lo, cell.l_hi]))
         self.n_records = len(records)
-        violations = getattr(self.driver, "violations", [])
+        violations = self.driver.violations
         for v in violations[self.n_violations:]:
             self.monitor_event(v)
         self.n_violations = len(violations)
@@ -399,14 +400,14 @@ def run_scenario(
                 vid.close()
         trace = (executive.trace if executive is not None else
                  [DiscreteStep(c.k, c.e, c.q, c.s, c.p)
-                  for c in driver.commands[:len(getattr(driver, "records", []))]])
+                  for c in driver.commands[:len(driver.records)]])
         times = ([dec.t for dec in executive.decisions] if executive is not None else
                  [driver.plan.steps[s.k].t_start for s in trace])
         spec_monitor = SpecMonitor(spec)
         for st, t in zip(trace, times, strict=True):
             extra += spec_monitor.observe(st.k, st.valuation(), t)
         if log is not None and rec is not None:
-            rec._log_discrete(float(driver.data.time))
+            rec.flush(float(driver.data.time))
             for v in extra:
                 rec.monitor_event(v)
     finally:
@@ -419,11 +420,11 @@ def _report(scenario: Scenario, planner: str, driver: ScenarioDriver,
             executive: Executive | None, result: DriveResult | None, extra: list[Violation],
             grid: KeyframeGrid) -> RunReport:
     drive_violations = list(result.violations) if result is not None else list(
-        getattr(driver, "violations", []))
+        driver.violations)
     violations = sorted(drive_violations + extra,
                         key=lambda v: (math.inf if v.time != v.time else v.time))
     measured = {r.measurement.k: r.measurement
-                for r in (result.steps if result is not None else getattr(driver, "records", []))}
+                for r in (result.steps if result is not None else driver.records)}
     trace = executive.trace if executive is not None else [
         DiscreteStep(c.k, c.e, c.q, c.s, c.p) for c in driver.commands if c.k in measured]
     rows = []
