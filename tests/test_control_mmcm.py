@@ -3,7 +3,8 @@ the IK obstacles, and closed-loop runs (marker ``sim``).
 
 A planned MMCM hand contact is a unilateral push on the rail top (friction pyramid about +z)
 at the hand box's lowest point; it joins the QP's support only when MuJoCo reports that hand on
-a rail; the IK keeps the forearms, not the hands, clear of the rails. The full scenario does
+a rail; the IK keeps the forearms clear of the rails, and a hand only while no push of that
+hand is near (its own limit, lifted by :meth:`ReferenceIK.exempt_hand`). The full scenario does
 not walk yet: that run is an xfail with the measured numbers.
 """
 
@@ -138,6 +139,18 @@ def test_ik_keeps_forearms_not_hands_off_the_rails(driver: ScenarioDriver) -> No
     assert ("right_forearm", rail) in names or (rail, "right_forearm") in names
     assert ("right_hand", rail) not in names and (rail, "right_hand") not in names
     assert ("right_hand", treads[0].name) in names or (treads[0].name, "right_hand") in names
+    ik = driver.controller.ik
+    hand_limit = ik.hand_push_limits[1]
+    assert hand_limit is not None
+    hand_names = {frozenset((m.geom(a).name, m.geom(b).name))
+                  for a, b in hand_limit.geom_id_pairs}
+    assert frozenset(("right_hand", rail)) in hand_names  # off the rail unless exempted
+    ik.exempt_hand(1, True)
+    try:
+        assert hand_limit not in ik.active_limits()
+    finally:
+        ik.exempt_hand(1, False)
+    assert hand_limit in ik.active_limits()
 
 
 def _run(driver: ScenarioDriver, duration: float | None) -> tuple[DriveResult, list[float]]:

@@ -151,24 +151,27 @@ YAW_IK_COST = 5.0
 """mink posture cost of :data:`YAW_JOINTS` in the reference IK (default 0.1), for the same
 null space: without it the IK reference itself drifts to the hip-yaw limits on long steps."""
 
-ARM_POSTURE_WEIGHTS = {"shoulder_pitch": 0.5, "shoulder_roll": 10.0, "shoulder_yaw": 10.0,
-                       "elbow": 10.0}
-"""QP posture weight of each arm joint (both arms), instead of the walking posture weight
-(``gains.posture_weight`` 0.05): a free arm tracks the reference IK's joints (its hand hanging
-at the planner's free-hand offset, clear of the rails by the IK's obstacle margin) instead of
-serving the dominant CoM task (weight 1000) as a balance mass. The shoulder pitch keeps a soft
-weight: a fore-aft swing of the arm, which stays in its sagittal plane clear of the rails,
-still helps balance the stop's closing swing.
+ARM_POSTURE_WEIGHTS = {"shoulder_roll": 10.0, "shoulder_yaw": 10.0}
+"""QP posture weight of the arms' out-of-plane joints (both arms), instead of the walking
+posture weight (``gains.posture_weight`` 0.05): a free arm tracks the reference IK's shoulder
+roll and yaw (its hand at the planner's free-hand offset, which the IK keeps clear of the rails
+and posts by its obstacle margin) instead of serving the dominant CoM task (weight 1000) as a
+balance mass that swings out sideways. The sagittal joints (shoulder pitch, elbow) keep the
+walking weight: with the shoulder roll and yaw held their swing stays in the arm's sagittal
+plane, clear of the rails, and still balances the legs.
 
 Measured on human_appears (``wbl run``; the automaton stops on tread 2), before -> after: with
-0.05 on every arm joint the right arm swings out and forward in the stop (right shoulder pitch
--0.52 to +1.01 rad, roll -0.27 to +0.26, elbow to -1.12; right hand up to 0.36 m right of the
-CoM and 0.35 m ahead of its reference), the forearm touches the rail at 2.40 s and the hand the
-rail at 2.72 s; with these weights the right shoulder roll stays in [-0.15, 0.00], the hand
-0.21-0.31 m right of the CoM, and the arms' clearance from rails and posts is >= 4.5 cm. A
-weight of 3 or 10 on every arm joint, shoulder pitch included, keeps the arms off the rails
-but the unbalanced closing swing of the stop lands the foot at 0.20 m with 0.10-0.13 s of
-bouncing (contact_set mismatch)."""
+0.05 on every arm joint the right arm swings out and forward in the stop (right shoulder roll
+-0.27 to +0.26 rad; the right hand up to 0.36 m right of the CoM and 0.35 m ahead of its
+reference), the forearm touches the rail at 2.40 s and the hand at 2.72 s; with these weights
+see tests/test_control_arms.py. Alternatives measured: 3 or 10 on all four arm joints keeps
+the arms off the rails, but the closing swing of the stop, no longer balanced by the arms,
+lands the foot at 0.20 m with 0.10-0.13 s of bouncing (contact_set mismatch); 10 on roll, yaw
+and elbow with 0.5 on the pitch passes human_appears, but stairs_moderate (intended steps) has
+one primal-infeasible QP in 3 of 3 runs (waist pitch at -0.39 of -0.4 rad, stance ankle at
+-1.19 of -1.2), and with 0.05 on the pitch human_flat (intended steps) 6-8 in step 4 (the
+stance ankle rolling at 9 rad/s; 1 with 3 on roll, yaw and elbow, 0 with the elbow at 0.05);
+1 on roll, yaw and elbow passes human_appears with the right hand 1 mm from the rail."""
 
 STOP_COM_HEIGHT = 0.80
 """CoM height [m] above the stance sole the final stop rises to during the closing swing
