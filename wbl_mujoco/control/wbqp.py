@@ -49,6 +49,7 @@ from wbl_mujoco.exceptions import WblError
 
 _LOG = logging.getLogger(__name__)
 _INF = INF
+_SOFTEN_FACTORS = (2.0, 4.0)  # joint-limit horizon multipliers of the feasibility retry
 
 
 class WholeBodyQP:
@@ -144,6 +145,7 @@ class WholeBodyQP:
         )
         self.failures = 0
         self.relaxed = 0
+        self.softened = 0
         self.solves = 0
         self._last_tau: np.ndarray | None = None
 
@@ -215,6 +217,24 @@ class WholeBodyQP:
                 self._l_box, self._u_box)
         return self._solver.solve(data, reinit=reinit, closest=closest)
 
+    def _soften_limits(self, kin: RobotKinematics) -> tuple[bool, str, int]:
+        """Retry with the joint-limit braking horizon 2x and 4x longer (every constraint kept,
+        the braking gentler): near a joint limit in a closed chain (both feet and a grasp) the
+        short-horizon braking can contradict the contact and torque rows."""
+        out: tuple[bool, str, int] = (False, "", 0)
+        for factor in _SOFTEN_FACTORS:
+            lo, hi = joint_acceleration_bounds(
+                kin.q[7:], kin.v[6:], self._q_min, self._q_max, factor * self.limit_horizon,
+                self.max_joint_acc,
+            )
+            self._l_box[6:self.nv] = lo
+            self._u_box[6:self.nv] = hi
+            out = self._attempt(reinit=True)
+            if out[0]:
+                self.softened += 1
+                return out
+        return out
+
     def _relax(self) -> None:
         """Drop the torque rows' bounds and the joint-limit box (MuJoCo clips the torques)."""
         self._l[self._tau_rows] = -_INF
@@ -225,11 +245,12 @@ class WholeBodyQP:
     def solve(self, kin: RobotKinematics, tasks: Sequence[Task]) -> QPResult:
         """Assemble at the state held by ``kin`` and solve; never raises on solver failure.
 
-        Cascade: warm-started solve; on failure a cold re-initialised solve; then the relaxed
-        problem (no torque or joint-limit bounds, and ProxSuite's closest-primal-feasible
-        solution if even that is infeasible); then the previous torques. Anything but the
-        first two counts as a failure (:attr:`failures`; :attr:`relaxed` counts the relaxed
-        solves) and is logged.
+        Cascade: warm-started solve; on failure a cold re-initialised solve; then the same
+        problem with the joint-limit braking horizon 2x and 4x longer (:attr:`softened`); then
+        the relaxed problem (no torque or joint-limit bounds, and ProxSuite's
+        closest-primal-feasible solution if even that is infeasible); then the previous
+        torques. Anything but the first three counts as a failure (:attr:`failures`;
+        :attr:`relaxed` counts the relaxed solves) and is logged.
         """
         t0 = time.perf_counter()
         self._assemble(kin, tasks)
@@ -238,6 +259,8 @@ class WholeBodyQP:
         ok, status, iters = self._attempt(reinit=False)
         if not ok:
             ok, status, iters = self._attempt(reinit=True)
+        if not ok and self._box:
+            ok, status, iters = self._soften_limits(kin)
         fallback = None
         if not ok:
             first_status = status
