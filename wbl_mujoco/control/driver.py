@@ -564,14 +564,15 @@ class ScenarioDriver:
         while i < n_max:
             i += 1
             tau = clock.time
+            ref = self._sample(tau)
             if self.hook is not None:
-                new_plan = self.hook.update(self.plan.sample(tau).k, d, tau, self.plan)
+                new_plan = self.hook.update(ref.k, d, tau, self.plan)
                 if new_plan is not None:
                     self._replan(new_plan, tau)
                     replans.append((float(d.time), new_plan.reason))
                     plan = self.plan
                     n_max = n_limit()
-            ref = self._sample(tau)
+                    ref = self._sample(tau)
             k = ref.k
             if tracker is None or k != tracker.k:
                 if tracker is not None:
