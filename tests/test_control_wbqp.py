@@ -200,3 +200,37 @@ def test_joint_acceleration_bounds():
     q, qd, horizon = np.array([0.5, 1.0]), np.array([2.0, 0.0]), 0.2
     _, hi = joint_acceleration_bounds(q, qd, q_min, q_max, horizon, 1e3)
     np.testing.assert_allclose(q + qd * horizon + 0.5 * hi * horizon**2, q_max)
+
+
+def test_joint_limit_braking_is_softened_before_relaxing(setup, monkeypatch):
+    """Arms 3 cm past their upper limits with 3 N m arm torques: braking back within a 0.02 s
+    horizon needs more torque than the arms have, a 2x or 4x longer horizon does not. The
+    cascade keeps every constraint and lengthens the horizon (``softened``), no failure; with
+    the retry disabled the same problem is a failure (the relaxed fallback)."""
+    from wbl_mujoco.control import wbqp
+    from wbl_mujoco.control.joint_limits import joint_acceleration_bounds
+    from wbl_mujoco.robot.model import JOINT_NAMES
+
+    robot, index, kin, corners = setup
+    arms = np.array([i for i, n in enumerate(JOINT_NAMES) if "shoulder" in n or "elbow" in n])
+    low = np.array(robot.model.lowerPositionLimit[7:])
+    high = np.array(robot.model.upperPositionLimit[7:])
+    high[arms] = kin.q[7 + arms] - 0.03
+    tau_lo, tau_hi = index.ctrl_low.copy(), index.ctrl_high.copy()
+    tau_lo[arms], tau_hi[arms] = -3.0, 3.0
+
+    def make() -> WholeBodyQP:
+        return WholeBodyQP(robot.model.nv, _feet(robot, corners), tau_lo, tau_hi,
+                           joint_limits=(low, high), limit_horizon=0.02)
+
+    qp = make()
+    res = qp.solve(kin, _tasks(robot, kin))
+    assert res.ok and res.fallback is None
+    assert qp.softened == 1 and qp.failures == 0
+    assert np.all(np.abs(res.tau[arms]) <= 3.0 + 1e-3)  # the torque limits still hold
+    lo, hi = joint_acceleration_bounds(kin.q[7:], kin.v[6:], low, high, 0.08,
+                                       qp.max_joint_acc)
+    assert np.all(res.dv[6:][arms] <= hi[arms] + 1e-3)  # and the (gentler) braking
+    monkeypatch.setattr(wbqp, "_SOFTEN_FACTORS", ())
+    strict = make()
+    assert not strict.solve(kin, _tasks(robot, kin)).ok and strict.failures == 1
