@@ -74,7 +74,7 @@ class PlannerParams:
     launch_fraction: float = 0.7
     end_hold_s: float = 0.8
     blend_halfwidth: float = 0.04
-    reach_s: float = 0.4
+    reach_s: float = 0.6  # 0.4: the reach for a push in single support tips the robot
     grasp_reach_s: float = 0.8
     mass: float = 60.0
     mu: float = 0.8
