@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -97,7 +97,6 @@ class RunReport:
     apex_error: float
     length_error: float
     replans: tuple[tuple[float, str], ...] = ()
-    outputs: tuple[str, ...] = field(default=())
 
     @property
     def passed(self) -> bool:
