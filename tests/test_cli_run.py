@@ -177,9 +177,13 @@ def test_gate_human_stop_and_relaunch(tmp_path) -> None:
 
 @pytest.mark.sim
 @pytest.mark.xfail(strict=False, reason=(
-    "swing in the closed loop (#5): the driver has no PM mode yet (the handle swing of "
-    "control/handle_swing.py runs on its own, tests/test_control_grasp.py); at the swing step "
-    "an arm touches the world and the robot falls at t = 2.3 s"))
+    "swing in the closed loop (#5): the driver runs the PM step with its mode controller "
+    "(control/pm_swing.py): the walk ends at the gap's edge, the robot reaches up, but the "
+    "grasp site stops 3.3 cm from the bar (2.0 m handle at the robot's reach; the grasp radius "
+    "is 3 cm), so the grasp never closes and the robot tips into the gap at t = 7.2 s; with the "
+    "handle at 1.95 m the swing, landing and walk-on worked, but the standalone swing then "
+    "crouches too deep on landing. Step 1 (the walk to the edge) measures apex 0.740 m/s, "
+    "outside [0.5, 0.7]"))
 def test_gate_crack_swing() -> None:
     assert main(["run", str(SCENARIOS / "stair_crack.toml"), "--quiet"]) == 0
 

@@ -70,6 +70,12 @@ class ControlInfo:
     total_s: float
 
 
+_TASK_GAIN_FIELDS = tuple(f"{task}_{x}" for task in ("com", "torso", "pelvis", "foot", "hand",
+                                                    "posture") for x in ("weight", "kp", "kd")
+                          ) + ("momentum_weight", "momentum_kd")
+"""The :class:`ControllerGains` fields :meth:`WholeBodyController.apply_gains` changes."""
+
+
 def _level_with_heading_of(rotation: np.ndarray) -> np.ndarray:
     """The level rotation (3, 3) with the heading (yaw about world z) of ``rotation``."""
     yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
@@ -222,6 +228,25 @@ class WholeBodyController:
             )
             self._push_contacts[(i, normal)] = push
         return push
+
+    def apply_gains(self, gains: ControllerGains) -> None:
+        """Use the task weights and PD gains of ``gains`` from the next tick on (a mode
+        controller with its own tuning: the PM swing). Contact and QP settings stay those
+        of construction (the contact sets' QPs are built once)."""
+        g = self.gains = dataclasses.replace(self.gains, **{
+            f: getattr(gains, f) for f in _TASK_GAIN_FIELDS})
+        self.com_task.set_weight(g.com_weight)
+        self.com_task.set_gains(g.com_kp, g.com_kd)
+        self.momentum_task.set_weight(g.momentum_weight)
+        self.momentum_task.set_gains(0.0, g.momentum_kd)
+        for task, (w, kp, kd) in (
+                (self.torso_task, (g.torso_weight, g.torso_kp, g.torso_kd)),
+                (self.pelvis_task, (g.pelvis_weight, g.pelvis_kp, g.pelvis_kd)),
+                *((t, (g.foot_weight, g.foot_kp, g.foot_kd)) for t in self.foot_tasks),
+                *((t, (g.hand_weight, g.hand_kp, g.hand_kd)) for t in self.hand_tasks),
+                (self.posture_task, (g.posture_weight, g.posture_kp, g.posture_kd))):
+            task.set_weight(w)
+            task.set_gains(kp, kd)
 
     @property
     def qp_failures(self) -> int:

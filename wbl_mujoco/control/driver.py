@@ -47,14 +47,30 @@ import numpy as np
 from wbl_mujoco.control.controller import ControlInfo, WholeBodyController
 from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
 from wbl_mujoco.control.gains import ControllerGains
+from wbl_mujoco.control.grasp import GraspManager, grasp_model
 from wbl_mujoco.control.hand_push import HandBox, HandPushGate, push_contacts
 from wbl_mujoco.control.ik import BoxObstacle
 from wbl_mujoco.control.plan_adapter import phase_from_reference
+from wbl_mujoco.control.pm_swing import (
+    TOUCH_AFTER,
+    PendulumSwing,
+    SwingPhase,
+    SwingTargets,
+    SwingTimes,
+    grasp_com,
+)
 from wbl_mujoco.control.references import (
     CoMReference,
     FrameReference,
     SupportSet,
     TaskReferences,
+)
+from wbl_mujoco.control.segments import (
+    Segment,
+    edge_foothold,
+    local_commands,
+    local_waits,
+    segment_at,
 )
 from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.monitor.base import Violation
@@ -222,6 +238,34 @@ current step's tail (the contact switch into it), so the new plan's present may 
 centimetres."""
 
 
+SWING_GAINS = ControllerGains(hand_weight=10.0)
+"""Task weights of the PM swing (:class:`~wbl_mujoco.control.pm_swing.PendulumSwing`): the
+stand-tuned ones with a firm hand task, as the swing was tuned on its own
+(:class:`~wbl_mujoco.control.handle_swing.HandleSwing`); the walking weights come back with the
+next walk."""
+
+SWING_TIMES = SwingTimes(reach=1.5)
+"""Phase durations of a PM step; the reach starts with the arm down beside the hip (1.2 m to
+the handle), not next to the handle as in the swing set up on its own."""
+
+SWING_HAND = 1
+"""The hand that grasps the ceiling handle (right)."""
+
+SWING_MAX_S = 12.0
+"""Longest a PM step may run [s] (the reach, hang, landing and rest take about 6 s)."""
+
+SWING_LANDING_MARGIN = 0.15
+"""The rear sole lands this far [m] beyond the far tread's near edge."""
+
+LANDING_STAGGER = 0.15
+"""The front sole lands this far [m] ahead of the rear one: the next walk's first stance foot
+and the one behind it (:data:`PlannerParams.initial_rear_gap` of that walk), as after a stop."""
+
+GRASP_COM_AHEAD, GRASP_COM_Y = 0.075, -0.015
+"""CoM x ahead of the soles' centre and its y [m] in the grasping pose (hand on the handle,
+leaning forward on straight legs: the pose of the swing tuned on its own)."""
+
+
 @dataclass(frozen=True)
 class Replan:
     """New step commands from the current step on (the executive's answer to what it sensed).
@@ -240,8 +284,10 @@ class Replan:
 class StepHook(Protocol):
     """Consulted every control tick before the references are sampled."""
 
-    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan) -> Replan | None:
-        """k: the plan's step at plan time τ [s]; a :class:`Replan` replaces the plan."""
+    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan,
+               k0: int = 0) -> Replan | None:
+        """k: the (global) step at plan time τ [s] of ``plan``, the current walk's plan, whose
+        step 0 is global step ``k0``; a :class:`Replan` replaces the plan."""
         ...
 
 
@@ -372,14 +418,19 @@ def _xyz(v: np.ndarray) -> tuple[float, float, float]:
 
 
 class _StepTracker:
-    """Accumulates the measurements of the current step."""
+    """Accumulates the measurements of the current step (global index k)."""
 
-    def __init__(self, k: int, t: float, stance: np.ndarray, sensed: SensedStep | None) -> None:
+    def __init__(self, k: int, t: float, stance: np.ndarray, sensed: SensedStep | None,
+                 planned: tuple[float, float], landing_foot: int, swing: bool = False) -> None:
         self.k = k
         self.t_start = t
         self.stance = stance.copy()
         self.sensed = sensed
+        self.planned = planned  # (apex velocity [m/s], step length [m]) of the plan
+        self.landing_foot = landing_foot
+        self.swing = swing  # a PM step: its keyframe comes from the swing's measurement
         self.apex: float | None = None
+        self.length: float | None = None
         self.mismatch = 0.0
         self.seen: frozenset[str] = frozenset()
         self.modes: set[Mode] = set()
@@ -425,15 +476,18 @@ class ScenarioDriver:
         hook: StepHook | None = None,
         waits: Mapping[int, float] | None = None,
         plan_treads: Sequence[Tread] | None = None,
+        grasp_enabled: bool = True,
     ) -> None:
+        if scene.handles and not _has_grasp_model(scene):
+            scene = grasp_model(scene)
         self.scene = scene
         self.commands = tuple(commands)
         self.grid = grid or KeyframeGrid(3)
         self.params = params or PlannerParams(com_height=WALK_COM_HEIGHT)
         self.plan_treads = tuple(plan_treads or scene.scenario.treads)
         self.waits = dict(waits or {})
-        self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
-                               self.waits)
+        self.grasp_enabled = grasp_enabled
+        self.segment, self.plan = self._plan_segment(0)
         self.stop_height = stop_height
         self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
                              else None)
@@ -442,6 +496,7 @@ class ScenarioDriver:
         self.model = scene.model
         self.controller = WholeBodyController(self.model, ROBOT_PREFIX, gains or WALK_GAINS,
                                               obstacles=scene_obstacles(scene))
+        self._walk_gains = self.controller.gains
         self._posture_weight = np.full(len(JOINT_NAMES), self.controller.gains.posture_weight)
         self._arm_weight = self._posture_weight.copy()
         if regularise_yaw:
@@ -457,18 +512,64 @@ class ScenarioDriver:
         self.make_clock = clock or RealTimeClock
         self.switch_window = switch_window
         self.data = mujoco.MjData(self.model)
-        self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
-                                         | {c.t1 for c in self.plan.contact_schedule}))
         self.hand_box = HandBox.from_model(self.model, ROBOT_PREFIX)
-        self.push_gate = HandPushGate(push_contacts(self.plan), self.hand_box)
+        self._plan_changed()
         self.standing_height = self._standing_height()
         self._pelvis_stop = False
+        self.t0 = 0.0  # simulation time [s] at which the current walk's plan clock started
+        self._k_now = 0
+        self.swing: PendulumSwing | None = None
+        self._swing_gains = False
+        self._next: tuple[Segment, Plan] | None = None
+        self._grasp: GraspManager | None = None
         self.violations: list[Violation] = []
         self.records: list[StepRecord] = []
         self.last_reference: Reference | None = None
         self.last_info: ControlInfo | None = None
         self.last_com_velocity: np.ndarray | None = None
         self.last_contacts: ContactState | None = None
+
+    @property
+    def k0(self) -> int:
+        """Global index of the current walk's first step (:class:`Segment`)."""
+        return self.segment.k0
+
+    def global_step(self, k_local: int) -> int:
+        """The global step of the current walk's step ``k_local`` (its final stop before a
+        swing belongs to the PM step)."""
+        return self.segment.k0 + k_local
+
+    def _plan_segment(self, k0: int, pinned: Mapping[int, float] | None = None
+                      ) -> tuple[Segment, Plan]:
+        """Plan the walk that starts at step ``k0`` (see :mod:`.segments`): up to the next PM
+        step, ending with the feet at the gap's edge; after a swing, from the landing stance
+        (first foothold :data:`SWING_LANDING_MARGIN` + :data:`LANDING_STAGGER` into its
+        tread, the rear foot :data:`LANDING_STAGGER` behind)."""
+        seg = segment_at(self.commands, k0)
+        if seg.k1 == k0:
+            raise PlanError(f"step {k0}: a swing needs a walking step before it (to the gap's "
+                            "edge) and the robot does not stand there")
+        cmds = local_commands(self.commands, seg)
+        pins = dict(pinned or {})
+        params = self.params
+        if k0 > 0:
+            start = self.plan_treads[cmds[0].from_tread]
+            pins.setdefault(0, start.x_start + SWING_LANDING_MARGIN + LANDING_STAGGER)
+            params = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
+        prefer = {}
+        if seg.swing_after:
+            prefer[len(cmds)] = edge_foothold(self.plan_treads[cmds[-1].to_tread], params)
+        plan = plan_steps(cmds, self.plan_treads, self.grid, params,
+                          local_waits(self.waits, seg), pins, prefer)
+        return seg, plan
+
+    def _plan_changed(self) -> None:
+        """Derived state of a new plan: the stop posture, the switch times, the pushes."""
+        if self.stop_height is not None:
+            self.stop_posture = StopPosture(self.plan, self.stop_height)
+        self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
+                                         | {c.t1 for c in self.plan.contact_schedule}))
+        self.push_gate = HandPushGate(push_contacts(self.plan), self.hand_box)
 
     def __repr__(self) -> str:
         return f"ScenarioDriver({self.scene.scenario.name!r}, {self.plan!r})"
@@ -519,26 +620,27 @@ class ScenarioDriver:
         ctl.reset(d)
         return d
 
+    @property
+    def current_step(self) -> int:
+        """Global index of the step being walked (len(commands): the final stop)."""
+        return self._k_now
+
     def run(self, duration: float | None = None, stop_on_fall: bool = True,
             on_tick: TickHook | None = None, settle: float = SETTLE_S) -> DriveResult:
-        """Walk the plan; ``duration`` [s] of simulated time (default: until the plan clock
-        has reached the plan's end and the robot has held the final reference ``settle`` [s]
-        more, at most 1.5 times the plan's length)."""
-        m, ctl, plan = self.model, self.controller, self.plan
+        """Walk the plan; ``duration`` [s] of simulated time (default: until the last walk's
+        plan clock has reached its end and the robot has held the final reference ``settle``
+        [s] more, at most 1.5 times each walk's plan length, :data:`SWING_MAX_S` per swing)."""
+        m, ctl = self.model, self.controller
         d = self.initial_state()
         self._pelvis_stop = True
         self._stop_pelvis(0.0, 0)
         idx = ctl.index
         dt = float(m.opt.timestep)
-        def n_limit() -> int:
-            horizon = duration if duration is not None else 1.5 * self.plan.t_end + settle
-            return int(round(horizon / dt))
-
-        n_max = n_limit()
         replans: list[tuple[float, str]] = []
-        clock = self.make_clock(plan)
-        self.clock = clock
-        gate = TouchdownGate()
+        self.clock = self.make_clock(self.plan)
+        self.t0 = 0.0
+        self._touchdown = TouchdownGate()
+        self._k_now = 0
         touching = (True, True)
         hand_touching = (False, False)
         reader = ContactReader(m, idx)
@@ -547,7 +649,8 @@ class ScenarioDriver:
         relation = RelationMonitor(self.grid)
         sensor = TerrainSensor(m)
         humans = self.scene.human_driver()
-        sole_sites = idx.sole_sites
+        self._grasp = (GraspManager(m, self.scene.handles, idx) if self.scene.handles
+                       else None)
         # live views for readers (recorders) during the run; monitors only append
         violations: list[Violation] = []
         records: list[StepRecord] = []
@@ -560,103 +663,213 @@ class ScenarioDriver:
         tau = 0.0
         settled = 0.0
         t_wall = time.perf_counter()
-        i = 0
-        while i < n_max:
-            i += 1
-            tau = clock.time
-            ref = self._sample(tau)
-            if self.hook is not None:
-                new_plan = self.hook.update(ref.k, d, tau, self.plan)
-                if new_plan is not None:
-                    self._replan(new_plan, tau)
-                    replans.append((float(d.time), new_plan.reason))
-                    plan = self.plan
-                    n_max = n_limit()
-                    ref = self._sample(tau)
-            k = ref.k
-            if tracker is None or k != tracker.k:
-                if tracker is not None:
-                    records.append(self._close(tracker, d, relation, violations))
-                tracker = None
-                if k < len(plan.steps):
-                    stance = d.site_xpos[sole_sites[plan.steps[k].stance]]
-                    sensed = sensor.sense(d, float(stance[0]), float(stance[2]))
-                    tracker = _StepTracker(k, float(d.time), stance, sensed)
-            phase = phase_from_reference(ref, next_ref=self._sample(tau + 1e-3))
-            support, refs = self._gate(gate, ref, phase.support, phase.references, touching, dt)
-            support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
+
+        def t_limit() -> float:
+            if duration is not None:
+                return duration
+            if self.swing is not None:
+                return self._swing_t0 + SWING_MAX_S
+            return self.t0 + 1.5 * self.plan.t_end + settle
+
+        while float(d.time) < t_limit() - 0.5 * dt:
+            swing = self.swing
+            if swing is None:
+                tau = self.clock.time
+                ref = self._sample(tau)
+                if self.hook is not None:
+                    new_plan = self.hook.update(self.global_step(ref.k), d, tau, self.plan,
+                                                self.k0)
+                    if new_plan is not None:
+                        self._replan(new_plan, tau)
+                        replans.append((float(d.time), new_plan.reason))
+                        ref = self._sample(tau)
+                k = self.global_step(ref.k)
+                if tracker is None or k != tracker.k:
+                    if tracker is not None:
+                        records.append(self._close(tracker, d, relation, violations))
+                    tracker = (self._open(k, ref.k, d, sensor) if k < len(self.commands)
+                               else None)
+                phase = phase_from_reference(ref, next_ref=self._sample(tau + 1e-3))
+                support, refs = self._gate(self._touchdown, ref, phase.support,
+                                           phase.references, touching, dt)
+                support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
+                self._stop_pelvis(tau, ref.k)
+            else:
+                k = self._k_now
+                if self.hook is not None:
+                    new_plan = self.hook.update(k, d, float(d.time), self.plan, self.k0)
+                    if new_plan is not None:
+                        self._replan(new_plan, tau)
+                        replans.append((float(d.time), new_plan.reason))
+                support, refs = swing.references(d)
+                if swing.phase is SwingPhase.RECOVER and self._swing_gains:
+                    self._walk_gains_back()  # released, on both feet: the walking weights
+                if swing.phase is SwingPhase.STAND and not self._arm_homed:
+                    # the grasping arm's reference goes home while the robot stands
+                    ctl.ik.home_joints([n for n in JOINT_NAMES
+                                        if n.startswith(SIDES[SWING_HAND])
+                                        and ("shoulder" in n or "elbow" in n)])
+                    self._arm_homed = True
+            self._k_now = k
             ctl.set_support(support)
             ctl.set_references(refs)
-            self._stop_pelvis(tau, k)
             info = ctl.step(d)
             com_vel = ctl.kin.com_velocity()
-            self.last_reference, self.last_info, self.last_com_velocity = ref, info, com_vel
+            self.last_info, self.last_com_velocity = info, com_vel
+            if swing is None:
+                self.last_reference = ref
             humans.update(d, float(d.xpos[idx.root_body][0]))
             mujoco.mj_step(m, d)
             ticks += 1
             e = float(np.linalg.norm(info.com - info.com_ref))
             err2 += e * e
             err_max = max(err_max, e)
-            clock.advance(dt, info.com, com_vel, ref)
+            if swing is None:
+                self.clock.advance(dt, info.com, com_vel, ref)
+            else:
+                swing.observe(d, info.tau)
             contacts = reader.read(d)
             self.last_contacts = contacts
             touching = (FOOT_BODIES[0] in contacts.limbs, FOOT_BODIES[1] in contacts.limbs)
             hand_touching = ((HAND_BODIES[0], "rail") in contacts.pairs,
                              (HAND_BODIES[1], "rail") in contacts.pairs)
-            step_k = k if tracker is not None else len(plan.steps)
-            new = fall.observe(step_k, float(d.time), d, contacts)
+            step_k = k if tracker is not None else len(self.commands)
+            hanging = swing is not None and swing.held
+            new = fall.observe(step_k, float(d.time), d, contacts, hanging=hanging)
             new += contact.observe(step_k, float(d.time), contacts)
             violations += new
             if tracker is not None:
-                self._observe_step(tracker, ref, info.com, com_vel, contacts, dt, tau)
+                if swing is None:
+                    self._observe_step(tracker, ref, info.com, com_vel, contacts, dt, tau)
+                else:
+                    self._observe_swing(tracker, swing, contacts, dt)
             if on_tick is not None:
                 on_tick(d, tau)
             if any(v.monitor == "fall" for v in new):
                 fell = True
                 if stop_on_fall:
                     break
-            if duration is None and tau >= self.plan.t_end:
-                settled += dt
-                if settled >= settle:
-                    break
+            if swing is None:
+                if self.segment.swing_after:
+                    if tau >= self.plan.t_end:
+                        self._start_swing(d)
+                elif duration is None and tau >= self.plan.t_end:
+                    settled += dt
+                    if settled >= settle:
+                        break
+            elif swing.done:
+                if tracker is not None:
+                    records.append(self._close(tracker, d, relation, violations))
+                tracker = None
+                self._end_swing(d)
         wall = time.perf_counter() - t_wall
         if tracker is not None:  # a step cut short by a fall is judged as far as it went
             records.append(self._close(tracker, d, relation, violations))
         if not fell:
-            sole_x = [float(d.site_xpos[s][0]) for s in sole_sites]
+            sole_x = [float(d.site_xpos[s][0]) for s in idx.sole_sites]
             violations += GoalMonitor(self.scene.scenario.treads).observe(
-                len(plan.steps), float(d.time), sole_x)
+                len(self.commands), float(d.time), sole_x)
         return DriveResult(
             scenario=self.scene.scenario.name, steps=tuple(records),
             violations=tuple(violations), com_rms=math.sqrt(err2 / max(ticks, 1)),
             com_max=err_max, qp_failures=ctl.qp_failures, ik_failures=ctl.ik.failures,
-            sim_s=ticks * dt, wall_s=wall, plan_t_end=plan.t_end, plan_time=tau, fell=fell,
-            replans=tuple(replans),
+            sim_s=ticks * dt, wall_s=wall, plan_t_end=self.t0 + self.plan.t_end,
+            plan_time=self.t0 + tau, fell=fell, replans=tuple(replans),
         )
+
+    def _open(self, k: int, k_local: int, d: mujoco.MjData,
+              sensor: TerrainSensor) -> _StepTracker:
+        """Start measuring global step k (the walk's step ``k_local``; past the walk's last
+        step, the final stop before a swing: the PM step k)."""
+        idx = self.controller.index
+        steps = self.plan.steps
+        if k_local < len(steps):
+            ps = steps[k_local]
+            stance_foot, planned, swing = ps.stance, (ps.apex_velocity, ps.step_length), False
+        else:  # the swing starts from the foot that landed last at the gap's edge
+            stance_foot = 1 - steps[-1].stance
+            planned, swing = self.grid.value(self.commands[k].q), True
+        stance = d.site_xpos[idx.sole_sites[stance_foot]]
+        sensed = sensor.sense(d, float(stance[0]), float(stance[2]))
+        return _StepTracker(k, float(d.time), stance, sensed, planned, 1 - stance_foot, swing)
+
+    def _start_swing(self, d: mujoco.MjData) -> None:
+        """The walk to the gap's edge has come to rest: hand the PM step to the swing."""
+        ctl, idx = self.controller, self.controller.index
+        k = self.segment.k1
+        cmd = self.commands[k]
+        treads = self.plan_treads
+        before, gap, after = (treads[cmd.from_tread], treads[cmd.from_tread + 1],
+                              treads[cmd.to_tread])
+        handle = next((h for h in self.scene.handles if h.tread == gap.index), None)
+        if handle is None or self._grasp is None:
+            raise PlanError(f"step {k}: no ceiling handle over tread {gap.index} to swing on")
+        self._next = nxt = self._plan_segment(k + 1)
+        init = nxt[1].initial_state
+        pivot = np.asarray(handle.pos, dtype=np.float64)
+        soles = d.site_xpos[idx.sole_sites].copy()
+        com_xy = np.r_[soles[:, 0].mean() + GRASP_COM_AHEAD, GRASP_COM_Y]
+        ctl.ik.set_pelvis_cost(0.0)  # the grasping pose leans the pelvis with the torso
+        com_grasp = grasp_com(ctl, self.model, d, SWING_HAND, pivot, soles, com_xy)
+        targets = SwingTargets(
+            pivot=pivot, handle=gap.index, landing=np.array(init.foot_pos, dtype=np.float64),
+            com_grasp=com_grasp, com_rest=np.array(init.com_pos, dtype=np.float64),
+            gap=(gap.x_start, gap.x_end), floor=max(before.height, after.height))
+        ctl.apply_gains(SWING_GAINS)
+        self._swing_gains = True
+        self._arm_homed = False
+        self.swing = PendulumSwing(ctl, self._grasp if self.grasp_enabled else None,
+                                   SWING_HAND, targets, SWING_TIMES)
+        self.swing.begin(d)
+        self._swing_t0 = float(d.time)
+
+    def _end_swing(self, d: mujoco.MjData) -> None:
+        """The swing has come to rest on the far tread: the next walk starts from there."""
+        assert self._next is not None
+        seg, plan = self._next
+        if local_commands(self.commands, seg) != tuple(st.command for st in plan.steps):
+            # replanned while hanging
+            seg, plan = self._plan_segment(seg.k0)
+        self.swing, self._next = None, None
+        if self._swing_gains:
+            self._walk_gains_back()
+        self.segment, self.plan = seg, plan
+        self._plan_changed()
+        self._blend = None
+        self.t0 = float(d.time)
+        self.clock = self.make_clock(plan)
+        self._touchdown = TouchdownGate()
+
+    def _walk_gains_back(self) -> None:
+        """The walking task weights again (after :data:`SWING_GAINS`)."""
+        ctl = self.controller
+        ctl.apply_gains(self._walk_gains)
+        ctl.ik.set_pelvis_cost(self._walk_gains.ik_pelvis_cost)
+        self._arm_free = None
+        self._set_arm_weights((True, True))
+        self._pelvis_stop = not self._pelvis_stop  # re-apply the walk's pelvis gains
+        self._swing_gains = False
 
     def _replan(self, replan: Replan, tau: float) -> None:
         """Replace the plan by one for ``replan``'s commands; the references blend from the
-        old plan into the new one over :data:`BLEND_S` from plan time τ."""
+        old plan into the new one over :data:`BLEND_S` from plan time τ. While the robot
+        hangs, only the commands change (the next walk is planned at the landing)."""
         if not isinstance(self.clock, RealTimeClock):
             raise TypeError("replanning needs the real-time plan clock")
-        old = self.plan
         self.commands = tuple(replan.commands)
         self.waits = dict(replan.waits)
+        if self.swing is not None:
+            return
+        old = self.plan
         # the footholds already planted (steps up to the current one) stay where they are
         k_now = old.sample(tau).k
         pinned = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
                                                                        len(old.steps)))}
         try:
-            self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
-                                   self.waits, pinned)
+            self.segment, self.plan = self._plan_segment(self.k0, pinned)
         except PlanError:  # the new moves need the planted footholds elsewhere: let them move
-            self.plan = plan_steps(self.commands, self.plan_treads, self.grid, self.params,
-                                   self.waits)
-        if self.stop_height is not None:
-            self.stop_posture = StopPosture(self.plan, self.stop_height)
-        self._switches = np.array(sorted({c.t0 for c in self.plan.contact_schedule}
-                                         | {c.t1 for c in self.plan.contact_schedule}))
-        self.push_gate = HandPushGate(push_contacts(self.plan), self.hand_box)
+            self.segment, self.plan = self._plan_segment(self.k0)
+        self._plan_changed()
         self._blend = (old, tau)
 
     def _stop_pelvis(self, tau: float, k: int) -> None:
@@ -752,6 +965,9 @@ class ScenarioDriver:
     def _observe_step(self, tr: _StepTracker, ref: Reference, com: np.ndarray,
                       com_vel: np.ndarray, contacts: ContactState, dt: float,
                       tau: float) -> None:
+        if tr.swing:  # the walk to the gap's edge: the PM mode controller's approach
+            tr.modes.add(Mode.PM)
+            return
         if tr.apex is None and com[0] >= tr.stance[0]:
             tr.apex = float(com_vel[0])
         tr.modes.add(ref.mode)
@@ -764,23 +980,50 @@ class ScenarioDriver:
                 tr.mismatch += dt
                 tr.seen = contacts.limbs
 
+    def _observe_swing(self, tr: _StepTracker, swing: PendulumSwing, contacts: ContactState,
+                       dt: float) -> None:
+        """The PM step's contact set (the hand alone) is judged while the robot hangs,
+        ``switch_window`` after the lift-off and until the first planned touchdown may come
+        (:data:`~wbl_mujoco.control.pm_swing.TOUCH_AFTER` of the half period)."""
+        tr.modes.add(Mode.PM)
+        meas, pend = swing.measured, swing.pendulum
+        if not swing.hanging or pend is None:
+            return
+        tau = float(self.data.time) - meas.t_lift
+        if self.switch_window <= tau <= TOUCH_AFTER * pend.duration:
+            grasping = self._grasp is not None and self._grasp.grasping(SWING_HAND)
+            if not contact_set_matches(self.commands[tr.k].s, contacts, grasping=grasping):
+                tr.mismatch += dt
+                tr.seen = contacts.limbs
+
     def _close(self, tr: _StepTracker, d: mujoco.MjData, relation: RelationMonitor,
                violations: list[Violation]) -> StepRecord:
-        ps = self.plan.steps[tr.k]
         cmd = self.commands[tr.k]
-        landing = d.site_xpos[self.controller.index.sole_sites[1 - ps.stance]].copy()
-        length = float(landing[0] - tr.stance[0])
+        landing = d.site_xpos[self.controller.index.sole_sites[tr.landing_foot]].copy()
+        if tr.swing:
+            meas = self.swing.measured if self.swing is not None else None
+            apex = meas.apex_velocity if meas is not None else math.nan
+            length = meas.flight if meas is not None else math.nan
+            apex_v = None if math.isnan(apex) else apex
+            length_v = None if math.isnan(length) else length
+        else:
+            apex_v, length_v = tr.apex, float(landing[0] - tr.stance[0])
         # the sensor sees nothing only past the last tread, never from a step's stance foot
         e_sensed = tr.sensed.e if tr.sensed is not None else cmd.e
-        meas = StepMeasurement(
+        meas_k = StepMeasurement(
             k=tr.k, t_start=tr.t_start, t_end=float(d.time), e_sensed=e_sensed,
-            apex_velocity=tr.apex, step_length=length, contact_mismatch=tr.mismatch,
+            apex_velocity=apex_v, step_length=length_v, contact_mismatch=tr.mismatch,
             contact_seen=tr.seen, modes=frozenset(tr.modes),
         )
         step = DiscreteStep(cmd.k, cmd.e, cmd.q, cmd.s, cmd.p)
-        violations += relation.observe(step, meas)
+        violations += relation.observe(step, meas_k)
         return StepRecord(
-            measurement=meas, stance_sole=_xyz(tr.stance), landing_sole=_xyz(landing),
-            planned_apex_velocity=ps.apex_velocity, planned_step_length=ps.step_length,
-            to_tread=cmd.to_tread,
+            measurement=meas_k, stance_sole=_xyz(tr.stance), landing_sole=_xyz(landing),
+            planned_apex_velocity=float(tr.planned[0]),
+            planned_step_length=float(tr.planned[1]), to_tread=cmd.to_tread,
         )
+
+
+def _has_grasp_model(scene: Scene) -> bool:
+    """The scene was compiled by :func:`grasp_model` (its hand-handle exclusions)."""
+    return any(e.name.startswith("grasp_exclude_") for e in scene.spec.excludes)

@@ -226,6 +226,22 @@ class ReferenceIK:
         self.configuration.update(self.state_map.q_to_mujoco(q))
         self._v[:] = 0.0
 
+    def home_joints(self, names: Sequence[str]) -> None:
+        """Put the named joints of the IK's own configuration back at the posture target
+        (home), the others unchanged: a mode that moved a limb far from home (the PM swing's
+        arm) hands the walk a reference whose null space holds that limb at home."""
+        q = self.configuration.q.copy()
+        for name in names:
+            adr = int(self.model.joint(name).qposadr[0])
+            q[adr] = self.posture_task.target_q[adr]
+        self.configuration.update(q)
+
+    def set_pelvis_cost(self, cost: float) -> None:
+        """Orientation cost of the level-pelvis task (0: off; a mode that leans the whole
+        body, the PM swing's reach, turns it off)."""
+        self.pelvis_cost = float(cost)
+        self.pelvis_task.set_orientation_cost(self.pelvis_cost)
+
     def exempt_hand(self, side: int, exempt: bool) -> None:
         """Let hand ``side`` (0 left, 1 right) touch the push surfaces (handrails) while
         ``exempt`` (around its planned push); otherwise it keeps the obstacle margin from them

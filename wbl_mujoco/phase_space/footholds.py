@@ -6,7 +6,8 @@ use the whole tread), and each step's length x_{k+1} - x_k lies inside the keyfr
 T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds); a swing step has no length bound
 (its keyframe length is the flight over the gap). Among those, the program minimises the
 weighted L1 distance to the preferred values: the keyframe step length, then the tread centre,
-a stop's ``stop_step``, and ``pm_landing_distance`` before and beyond a ceiling handle.
+a stop's ``stop_step``, and ``pm_landing_distance`` before and beyond a ceiling handle. A
+caller's preferred footholds (``prefer``) come before all of those.
 """
 
 from __future__ import annotations
@@ -26,20 +27,28 @@ from wbl_mujoco.world.scenario import Tread
 
 def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
                    grid: KeyframeGrid, p: PlannerParams,
-                   pinned: Mapping[int, float] | None = None) -> list[float]:
+                   pinned: Mapping[int, float] | None = None,
+                   prefer: Mapping[int, float] | None = None) -> list[float]:
     """x_0..x_K [m] (see the module docstring). Raises PlanError when no footholds exist.
 
     The step lengths are kept 1 cm inside their cells when that is feasible, 2 mm otherwise.
-    ``pinned`` fixes x_j [m] for the given j (a replan keeps the footholds already planted).
+    ``pinned`` fixes x_j [m] for the given j (a replan keeps the footholds already planted);
+    ``prefer`` pulls x_j toward a value [m] with the largest weight (:data:`PREFER_WEIGHT`),
+    clamped to x_j's tread (the walk to a gap's edge before a swing).
     """
     try:
-        return _solve(commands, treads, grid, p, 0.01, pinned or {})
+        return _solve(commands, treads, grid, p, 0.01, pinned or {}, prefer or {})
     except PlanError:
-        return _solve(commands, treads, grid, p, 0.002, pinned or {})
+        return _solve(commands, treads, grid, p, 0.002, pinned or {}, prefer or {})
+
+
+PREFER_WEIGHT = 10.0
+"""LP weight of a caller's preferred foothold (the others are 0.5 to 4)."""
 
 
 def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
-           p: PlannerParams, inset: float, pinned: Mapping[int, float]) -> list[float]:
+           p: PlannerParams, inset: float, pinned: Mapping[int, float],
+           prefer: Mapping[int, float]) -> list[float]:
     K = len(commands)
     n = K + 1
     bounds: list[tuple[float, float]] = []
@@ -70,6 +79,9 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         else:  # the keyframe's step length first, the tread centre second
             terms += [({k + 1: 1.0, k: -1.0}, grid.value(c.q)[1], 3.0),
                       ({k + 1: 1.0}, to.x_center, 0.5)]
+    for j, x in prefer.items():
+        if 0 <= j < n:
+            terms.append(({j: 1.0}, min(max(x, bounds[j][0]), bounds[j][1]), PREFER_WEIGHT))
     for j, x in pinned.items():
         if 0 <= j < n:
             bounds[j] = (x, x)

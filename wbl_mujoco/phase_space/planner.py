@@ -62,11 +62,12 @@ def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
 
 def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
             p: PlannerParams, waits: Mapping[int, float] | None = None,
-            pinned: Mapping[int, float] | None = None
+            pinned: Mapping[int, float] | None = None,
+            prefer: Mapping[int, float] | None = None
             ) -> tuple[Layout, list[float], dict[int, tuple[float, float]],
                        tuple[float, float]]:
     c0 = commands[0].from_tread
-    X = plan_footholds(commands, treads, grid, p, pinned)
+    X = plan_footholds(commands, treads, grid, p, pinned, prefer)
     x0 = X[0]
     Zt = [treads[c0].height] + [treads[c.to_tread].height for c in commands]
     v, l = [], []
@@ -140,19 +141,21 @@ def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
 def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
                grid: KeyframeGrid | None = None, params: PlannerParams | None = None,
                waits: Mapping[int, float] | None = None,
-               pinned: Mapping[int, float] | None = None) -> Plan:
+               pinned: Mapping[int, float] | None = None,
+               prefer: Mapping[int, float] | None = None) -> Plan:
     """Plan the steps ``commands`` over ``treads`` (see the module docstring).
 
     ``waits`` maps an SLM step k to the time [s] it waits at rest for the way to clear (beyond
     the settle and closing phases); without an entry the wait is the announced ``human_s`` of
     the tread ahead (a plan made in advance). The closed loop passes its own: the stop ends when
     the sensor sees the tread clear, not at a time written in the scenario. ``pinned`` fixes
-    sagittal footholds x_j [m] (stance foothold of step j): a replan keeps the planted ones.
+    sagittal footholds x_j [m] (stance foothold of step j): a replan keeps the planted ones;
+    ``prefer`` pulls footholds toward given x_j [m] (see :func:`plan_footholds`).
     """
     grid = grid or KeyframeGrid()
     p = params or PlannerParams()
     _check(commands, treads)
-    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p, waits, pinned)
+    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
     omega = [w0] * K

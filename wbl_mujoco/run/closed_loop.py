@@ -25,6 +25,7 @@ from typing import Any
 import mujoco
 
 from wbl_mujoco.control.driver import WALK_COM_HEIGHT, DriveResult, ScenarioDriver
+from wbl_mujoco.control.grasp import grasp_model
 from wbl_mujoco.exceptions import AssumptionViolated, WblError
 from wbl_mujoco.monitor.base import Kind, Violation
 from wbl_mujoco.monitor.spec_monitor import SpecMonitor
@@ -209,7 +210,7 @@ class _Recorder:
         if len(violations) > self.n_violations:
             self.status = f"{violations[-1].monitor} {violations[-1].clause}"
         if self.video is not None and self.video.due(t):
-            k = drv.plan.sample(tau).k
+            k = drv.current_step
             cmd = drv.commands[k] if k < len(drv.commands) else None
             step = (f"step {k} e={cmd.e} q={cmd.q} s={cmd.s} p={cmd.p}" if cmd is not None
                     else "final stop")
@@ -228,9 +229,7 @@ class _Recorder:
                                                      **dec.step.valuation()))
             self.n_decisions = len(ex.decisions)
         else:
-            plan = self.driver.plan
-            while self.n_decisions < len(plan.steps) and \
-                    plan.steps[self.n_decisions].t_start <= t:
+            while self.n_decisions < min(self.driver.current_step + 1, len(self.driver.commands)):
                 c = self.driver.commands[self.n_decisions]
                 step = DiscreteStep(c.k, c.e, c.q, c.s, c.p)
                 log.write("/automaton", t, dict(k=c.k, t=t, state=-1, **step.valuation()))
@@ -339,6 +338,8 @@ def run_scenario(
     spec = spec or wbl_spec(grid.n, "env")
     params = PlannerParams(com_height=WALK_COM_HEIGHT)
     scene = build_scene(scenario)
+    if scene.handles:  # the grasp's contact exclusions, once, for every reader of the model
+        scene = grasp_model(scene)
     executive: Executive | None = None
     if planner == "open-loop":
         commands = open_loop_commands(scenario, grid)
@@ -381,8 +382,8 @@ def run_scenario(
             def on_tick(d: mujoco.MjData, tau: float) -> None:
                 rec.tick(d, tau)
                 if progress is not None and rec.ticks % 250 == 0:
-                    progress(float(d.time), driver.plan.t_end, driver.plan.sample(tau).k,
-                             len(driver.plan.steps))
+                    progress(float(d.time), driver.t0 + driver.plan.t_end,
+                             driver.current_step, len(driver.commands))
 
             try:
                 result = driver.run(on_tick=on_tick)
@@ -401,7 +402,7 @@ def run_scenario(
                  [DiscreteStep(c.k, c.e, c.q, c.s, c.p)
                   for c in driver.commands[:len(driver.records)]])
         times = ([dec.t for dec in executive.decisions] if executive is not None else
-                 [driver.plan.steps[s.k].t_start for s in trace])
+                 [r.measurement.t_start for r in driver.records])
         spec_monitor = SpecMonitor(spec)
         for st, t in zip(trace, times, strict=True):
             extra += spec_monitor.observe(st.k, st.valuation(), t)

@@ -144,8 +144,10 @@ class Executive:
                 self.waits.setdefault(c.k, OPEN_WAIT_S)
 
     # -- the loop's hook ----------------------------------------------------------------------
-    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan) -> Replan | None:
-        """Called by the driver every control tick with the plan's current step k."""
+    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan,
+               k0: int = 0) -> Replan | None:
+        """Called by the driver every control tick with the current step k (global) and the
+        current walk's plan, whose step 0 is step ``k0``."""
         if k != self._k:
             self._k = k
             if k < len(self.commands):
@@ -156,7 +158,7 @@ class Executive:
             return None
         if self.commands[k].p is Mode.SLM and tau >= self._next_sense:
             self._next_sense = tau + HOLD_SENSE_S
-            out = self._hold(k, data, tau, plan)
+            out = self._hold(k, data, tau, plan, k0)
             if out is not None:
                 return out
         if tau >= self._next_look:
@@ -216,8 +218,9 @@ class Executive:
         self.replans += 1
         return Replan(self.commands, dict(self.waits), why)
 
-    def _hold(self, k: int, data: mujoco.MjData, tau: float, plan: Plan) -> Replan | None:
-        hold = next((s for s in plan.segments if s.k == k and s.label == "hold"), None)
+    def _hold(self, k: int, data: mujoco.MjData, tau: float, plan: Plan,
+              k0: int) -> Replan | None:
+        hold = next((s for s in plan.segments if s.k == k - k0 and s.label == "hold"), None)
         if hold is None or not hold.t0 <= tau < hold.t1:
             return None
         p = self.params
