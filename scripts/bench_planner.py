@@ -3,7 +3,10 @@ its reference at one instant, each against a baseline measured in the same run.
 
     .venv/bin/python scripts/bench_planner.py [--file scenarios/random_50.toml] [--repeats 20]
 
-Planning baseline: pre-sampling the same plan into a dense 1 kHz table (what a table-based
+Planning: all walks between the scenario's swings (:func:`plan_walks`, as the closed loop
+plans them; the swings are not planned). Sampling: the longest walk's plan.
+
+Planning baseline: pre-sampling the planned walks into a dense 1 kHz table (what a table-based
 reference would have to do). Sampling baseline: np.interp on that dense table, one call per
 channel (33 channels: CoM pos/vel/acc, feet and hands pos/vel), at a random instant.
 """
@@ -17,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps, plan_steps
+from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
+from wbl_mujoco.phase_space.walks import plan_walks
 from wbl_mujoco.world.parse import load_scenario
 from wbl_mujoco.world.steps import intended_steps
 
@@ -41,12 +45,17 @@ def main() -> None:
     plan_times = []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
-        plan = plan_steps(commands, sc.treads, grid)
+        walks = plan_walks(commands, sc.treads, grid)
         plan_times.append(time.perf_counter() - t0)
     t0 = time.perf_counter()
-    ts = np.arange(0.0, plan.t_end, 1e-3)
-    table = np.array([_flat(plan.sample(t)) for t in ts])
+    tables = []
+    for _, w in walks:
+        w_ts = np.arange(0.0, w.t_end, 1e-3)
+        tables.append((w_ts, np.array([_flat(w.sample(t)) for t in w_ts])))
     t_table = time.perf_counter() - t0
+    i = max(range(len(walks)), key=lambda j: walks[j][1].t_end)  # the longest walk
+    span, plan = walks[i]
+    ts, table = tables[i]
     cols = [np.ascontiguousarray(table[:, j]) for j in range(table.shape[1])]
 
     rng = np.random.default_rng(0)
@@ -64,15 +73,18 @@ def main() -> None:
     p_plan, p_s = statistics.median(plan_times), statistics.median(ours)
     b_s = statistics.median(base)
     moves = sum(1 for t in sc.treads if not t.crack) - 1
-    print(f"scenario {sc.name}: {len(sc.treads)} treads, {len(commands)} steps, "
-          f"{plan.t_end:.1f} s of motion ({moves} landings)")
+    swings = sum(s.swing_after for s, _ in walks)
+    print(f"scenario {sc.name}: {len(sc.treads)} treads, {len(commands)} steps in "
+          f"{len(walks)} walks and {swings} swings, {sum(w.t_end for _, w in walks):.1f} s of "
+          f"walking ({moves} landings)")
+    print(f"sampled: the longest walk, steps {span.k0}..{span.k1 - 1}, {plan.t_end:.1f} s")
     print(f"{'quantity':44s} {'ours':>12s} {'baseline':>12s} {'ratio':>8s}")
-    label = f"plan the scenario [ms] (median of {args.repeats})"
+    label = f"plan all walks [ms] (median of {args.repeats})"
     print(f"{label:44s} {p_plan * 1e3:12.1f} "
           f"{t_table * 1e3:12.1f} {p_plan / t_table:8.2f}")
     print(f"{'reference at one instant [us] (median)':44s} {p_s * 1e6:12.2f} {b_s * 1e6:12.2f} "
           f"{p_s / b_s:8.2f}")
-    print("baselines: dense 1 kHz table built by sampling the plan; np.interp per channel on it")
+    print("baselines: dense 1 kHz tables built by sampling the walks; np.interp per channel")
     print(f"targets: planning < 500 ms -> {'met' if p_plan < 0.5 else 'MISSED'}; "
           f"one sample < 20 us -> {'met' if p_s < 20e-6 else 'MISSED'}")
 

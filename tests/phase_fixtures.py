@@ -28,22 +28,32 @@ def cmd(k: int, e: EnvAction, q: Keyframe, frm: int, to: int) -> StepCommand:
 
 
 def mixed() -> tuple[list[Tread], list[StepCommand]]:
-    """Moderate and huge stairs, one crack (tread 5) and one human (tread 10)."""
+    """Moderate and huge stairs, a flat stretch and one human (tread 9): a walk with every
+    walking mode (PIPM, MMCM on the huge rises, SLM for the human), no swing."""
     treads = make_treads([
         (0.0, 0.6, False, None), (0.05, 0.6, False, None), (0.08, 0.6, False, None),
-        (0.15, 0.6, False, None), (0.05, 0.6, False, None), (0.0, 0.6, True, None),
-        (0.0, 0.6, False, None), (-0.06, 0.6, False, None), (-0.15, 0.7, False, None),
-        (0.04, 0.6, False, None), (0.0, 0.6, False, 2.0), (0.06, 0.6, False, None),
-        (0.0, 0.5, False, None), (-0.03, 0.6, False, None),
+        (0.15, 0.6, False, None), (0.05, 0.6, False, None), (0.0, 0.6, False, None),
+        (-0.06, 0.6, False, None), (-0.15, 0.7, False, None), (0.04, 0.6, False, None),
+        (0.0, 0.6, False, 2.0), (0.06, 0.6, False, None), (0.0, 0.5, False, None),
+        (-0.03, 0.6, False, None),
     ])
     q = Keyframe
     steps = [
         (E.MU, q(1, 1), 0, 1), (E.MU, q(1, 1), 1, 2), (E.HU, q(0, 1), 2, 3),
-        (E.MU, q(0, 1), 3, 4), (E.SC, SWING, 4, 6), (E.MD, q(1, 1), 6, 7),
-        (E.HD, q(1, 2), 7, 8), (E.MU, q(1, 1), 8, 9), (E.HA, STOP, 9, 9),
-        (E.MU, q(2, 1), 9, 10), (E.MU, q(2, 1), 10, 11), (E.MU, q(2, 0), 11, 12),
-        (E.MD, q(2, 1), 12, 13),
+        (E.MU, q(0, 1), 3, 4), (E.MU, q(1, 1), 4, 5), (E.MD, q(1, 1), 5, 6),
+        (E.HD, q(1, 2), 6, 7), (E.MU, q(1, 1), 7, 8), (E.HA, STOP, 8, 8),
+        (E.MU, q(2, 1), 8, 9), (E.MU, q(2, 1), 9, 10), (E.MU, q(2, 0), 10, 11),
+        (E.MD, q(2, 1), 11, 12),
     ]
+    return treads, [cmd(k, *s) for k, s in enumerate(steps)]
+
+
+def cracked() -> tuple[list[Tread], list[StepCommand]]:
+    """Flat treads with a gap (tread 2) and the swing over it (step 1, PM)."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, False, None),
+                          (0.0, 0.6, True, None), (0.0, 0.6, False, None),
+                          (0.0, 0.6, False, None)])
+    steps = [(E.MU, Keyframe(1, 1), 0, 1), (E.SC, SWING, 1, 3), (E.MU, Keyframe(1, 1), 3, 4)]
     return treads, [cmd(k, *s) for k, s in enumerate(steps)]
 
 

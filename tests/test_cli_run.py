@@ -176,16 +176,17 @@ def test_gate_human_stop_and_relaunch(tmp_path) -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "swing in the closed loop (#5): the driver runs the PM step with its mode controller "
-    "(control/pm_swing.py): the walk ends at the gap's edge, the robot reaches up, but the "
-    "grasp site stops 3.3 cm from the bar (2.0 m handle at the robot's reach; the grasp radius "
-    "is 3 cm), so the grasp never closes and the robot tips into the gap at t = 7.2 s; with the "
-    "handle at 1.95 m the swing, landing and walk-on worked, but the standalone swing then "
-    "crouches too deep on landing. Step 1 (the walk to the edge) measures apex 0.740 m/s, "
-    "outside [0.5, 0.7]"))
-def test_gate_crack_swing() -> None:
-    assert main(["run", str(SCENARIOS / "stair_crack.toml"), "--quiet"]) == 0
+def test_gate_crack_swing(tmp_path) -> None:
+    """The crack is sensed walking in; the automaton answers a swing (sc -> ln_af, PM): the
+    walk ends at the gap's edge, the hand grasps the handle, the robot hangs on it, lands on
+    the far tread and walks on; the PM step's measured keyframe lies in T^-1(swing)."""
+    report = tmp_path / "c.json"
+    assert main(["run", str(SCENARIOS / "stair_crack.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    swings = [s for s in data["steps"] if (s["e"], s["p"]) == ("sc", "PM")]
+    assert len(swings) == 1 and swings[0]["verdict"] == "ok", swings
+    assert data["violations"] == [] and data["qp_failures"] == 0
 
 
 @pytest.mark.sim

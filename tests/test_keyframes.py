@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbl_mujoco.phase_space.keyframes import KeyframeGrid
+from wbl_mujoco.phase_space.keyframes import SWING_VALUE, KeyframeGrid
 from wbl_mujoco.spec.vocabulary import Keyframe, keyframes
 
 
@@ -14,7 +14,7 @@ def test_paper_levels() -> None:
     np.testing.assert_allclose(g.apex_velocities, [0.4, 0.6, 0.8])
     np.testing.assert_allclose(g.step_lengths, [0.5, 0.6, 0.7])
     assert g.value(Keyframe(special="stop")) == (0.0, 0.15)
-    assert g.value(Keyframe(special="swing")) == (1.7, 0.6)
+    assert g.value(Keyframe(special="swing")) == SWING_VALUE
     assert g.nominal == Keyframe(1, 1)
     with pytest.raises(ValueError):
         g.apex_velocities[0] = 1.0  # read-only

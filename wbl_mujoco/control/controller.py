@@ -231,10 +231,12 @@ class WholeBodyController:
 
     def apply_gains(self, gains: ControllerGains) -> None:
         """Use the task weights and PD gains of ``gains`` from the next tick on (a mode
-        controller with its own tuning: the PM swing). Contact and QP settings stay those
-        of construction (the contact sets' QPs are built once)."""
+        controller with its own tuning: the PM swing), and the reference IK's level-pelvis
+        cost. Contact and QP settings stay those of construction (the contact sets' QPs are
+        built once)."""
         g = self.gains = dataclasses.replace(self.gains, **{
-            f: getattr(gains, f) for f in _TASK_GAIN_FIELDS})
+            f: getattr(gains, f) for f in _TASK_GAIN_FIELDS + ("ik_pelvis_cost",)})
+        self.ik.set_pelvis_cost(g.ik_pelvis_cost)
         self.com_task.set_weight(g.com_weight)
         self.com_task.set_gains(g.com_kp, g.com_kd)
         self.momentum_task.set_weight(g.momentum_weight)

@@ -57,20 +57,12 @@ from wbl_mujoco.control.pm_swing import (
     SwingPhase,
     SwingTargets,
     SwingTimes,
-    grasp_com,
 )
 from wbl_mujoco.control.references import (
     CoMReference,
     FrameReference,
     SupportSet,
     TaskReferences,
-)
-from wbl_mujoco.control.segments import (
-    Segment,
-    edge_foothold,
-    local_commands,
-    local_waits,
-    segment_at,
 )
 from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.monitor.base import Violation
@@ -88,9 +80,9 @@ from wbl_mujoco.phase_space import (
     PlannerParams,
     Reference,
     StepCommand,
-    plan_steps,
 )
 from wbl_mujoco.phase_space.errors import PlanError
+from wbl_mujoco.phase_space.walks import WalkSpan, local_commands, plan_walk
 from wbl_mujoco.robot.model import FOOT_BODIES, HAND_BODIES, JOINT_NAMES, NV, SIDES
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
@@ -238,12 +230,6 @@ current step's tail (the contact switch into it), so the new plan's present may 
 centimetres."""
 
 
-SWING_GAINS = ControllerGains(hand_weight=10.0)
-"""Task weights of the PM swing (:class:`~wbl_mujoco.control.pm_swing.PendulumSwing`): the
-stand-tuned ones with a firm hand task, as the swing was tuned on its own
-(:class:`~wbl_mujoco.control.handle_swing.HandleSwing`); the walking weights come back with the
-next walk."""
-
 SWING_TIMES = SwingTimes(reach=1.5)
 """Phase durations of a PM step; the reach starts with the arm down beside the hip (1.2 m to
 the handle), not next to the handle as in the swing set up on its own."""
@@ -253,17 +239,6 @@ SWING_HAND = 1
 
 SWING_MAX_S = 12.0
 """Longest a PM step may run [s] (the reach, hang, landing and rest take about 6 s)."""
-
-SWING_LANDING_MARGIN = 0.15
-"""The rear sole lands this far [m] beyond the far tread's near edge."""
-
-LANDING_STAGGER = 0.15
-"""The front sole lands this far [m] ahead of the rear one: the next walk's first stance foot
-and the one behind it (:data:`PlannerParams.initial_rear_gap` of that walk), as after a stop."""
-
-GRASP_COM_AHEAD, GRASP_COM_Y = 0.075, -0.015
-"""CoM x ahead of the soles' centre and its y [m] in the grasping pose (hand on the handle,
-leaning forward on straight legs: the pose of the swing tuned on its own)."""
 
 
 @dataclass(frozen=True)
@@ -487,7 +462,7 @@ class ScenarioDriver:
         self.plan_treads = tuple(plan_treads or scene.scenario.treads)
         self.waits = dict(waits or {})
         self.grasp_enabled = grasp_enabled
-        self.segment, self.plan = self._plan_segment(0)
+        self.walk, self.plan = self._plan_walk(0)
         self.stop_height = stop_height
         self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
                              else None)
@@ -519,8 +494,8 @@ class ScenarioDriver:
         self.t0 = 0.0  # simulation time [s] at which the current walk's plan clock started
         self._k_now = 0
         self.swing: PendulumSwing | None = None
-        self._swing_gains = False
-        self._next: tuple[Segment, Plan] | None = None
+        self._released = self._arm_homed = False
+        self._next: tuple[WalkSpan, Plan] | None = None
         self._grasp: GraspManager | None = None
         self.violations: list[Violation] = []
         self.records: list[StepRecord] = []
@@ -531,37 +506,19 @@ class ScenarioDriver:
 
     @property
     def k0(self) -> int:
-        """Global index of the current walk's first step (:class:`Segment`)."""
-        return self.segment.k0
+        """Global index of the current walk's first step (:class:`WalkSpan`)."""
+        return self.walk.k0
 
     def global_step(self, k_local: int) -> int:
         """The global step of the current walk's step ``k_local`` (its final stop before a
         swing belongs to the PM step)."""
-        return self.segment.k0 + k_local
+        return self.walk.k0 + k_local
 
-    def _plan_segment(self, k0: int, pinned: Mapping[int, float] | None = None
-                      ) -> tuple[Segment, Plan]:
-        """Plan the walk that starts at step ``k0`` (see :mod:`.segments`): up to the next PM
-        step, ending with the feet at the gap's edge; after a swing, from the landing stance
-        (first foothold :data:`SWING_LANDING_MARGIN` + :data:`LANDING_STAGGER` into its
-        tread, the rear foot :data:`LANDING_STAGGER` behind)."""
-        seg = segment_at(self.commands, k0)
-        if seg.k1 == k0:
-            raise PlanError(f"step {k0}: a swing needs a walking step before it (to the gap's "
-                            "edge) and the robot does not stand there")
-        cmds = local_commands(self.commands, seg)
-        pins = dict(pinned or {})
-        params = self.params
-        if k0 > 0:
-            start = self.plan_treads[cmds[0].from_tread]
-            pins.setdefault(0, start.x_start + SWING_LANDING_MARGIN + LANDING_STAGGER)
-            params = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
-        prefer = {}
-        if seg.swing_after:
-            prefer[len(cmds)] = edge_foothold(self.plan_treads[cmds[-1].to_tread], params)
-        plan = plan_steps(cmds, self.plan_treads, self.grid, params,
-                          local_waits(self.waits, seg), pins, prefer)
-        return seg, plan
+    def _plan_walk(self, k0: int, pinned: Mapping[int, float] | None = None
+                      ) -> tuple[WalkSpan, Plan]:
+        """The walk from step ``k0`` (:func:`~wbl_mujoco.phase_space.walks.plan_walk`)."""
+        return plan_walk(self.commands, k0, self.plan_treads, self.grid, self.params,
+                         self.waits, pinned)
 
     def _plan_changed(self) -> None:
         """Derived state of a new plan: the stop posture, the switch times, the pushes."""
@@ -702,8 +659,15 @@ class ScenarioDriver:
                         self._replan(new_plan, tau)
                         replans.append((float(d.time), new_plan.reason))
                 support, refs = swing.references(d)
-                if swing.phase is SwingPhase.RECOVER and self._swing_gains:
-                    self._walk_gains_back()  # released, on both feet: the walking weights
+                if swing.phase in (SwingPhase.STAND, SwingPhase.DONE):
+                    # the walk's posture takes the released arm home (its IK reference below)
+                    refs = dataclasses.replace(refs, hands=(None, None))
+                if swing.released and not self._released:
+                    # on both feet with the walking gains (the swing applied them): the
+                    # driver's own arm and pelvis weights on top
+                    self._released = True
+                    self._set_arm_weights((True, True))
+                    self._pelvis_stop = False  # the walking pelvis gains are on
                 if swing.phase is SwingPhase.STAND and not self._arm_homed:
                     # the grasping arm's reference goes home while the robot stands
                     ctl.ik.home_joints([n for n in JOINT_NAMES
@@ -750,7 +714,7 @@ class ScenarioDriver:
                 if stop_on_fall:
                     break
             if swing is None:
-                if self.segment.swing_after:
+                if self.walk.swing_after:
                     if tau >= self.plan.t_end:
                         self._start_swing(d)
                 elif duration is None and tau >= self.plan.t_end:
@@ -795,8 +759,8 @@ class ScenarioDriver:
 
     def _start_swing(self, d: mujoco.MjData) -> None:
         """The walk to the gap's edge has come to rest: hand the PM step to the swing."""
-        ctl, idx = self.controller, self.controller.index
-        k = self.segment.k1
+        ctl = self.controller
+        k = self.walk.k1
         cmd = self.commands[k]
         treads = self.plan_treads
         before, gap, after = (treads[cmd.from_tread], treads[cmd.from_tread + 1],
@@ -804,51 +768,35 @@ class ScenarioDriver:
         handle = next((h for h in self.scene.handles if h.tread == gap.index), None)
         if handle is None or self._grasp is None:
             raise PlanError(f"step {k}: no ceiling handle over tread {gap.index} to swing on")
-        self._next = nxt = self._plan_segment(k + 1)
+        self._next = nxt = self._plan_walk(k + 1)
         init = nxt[1].initial_state
-        pivot = np.asarray(handle.pos, dtype=np.float64)
-        soles = d.site_xpos[idx.sole_sites].copy()
-        com_xy = np.r_[soles[:, 0].mean() + GRASP_COM_AHEAD, GRASP_COM_Y]
-        ctl.ik.set_pelvis_cost(0.0)  # the grasping pose leans the pelvis with the torso
-        com_grasp = grasp_com(ctl, self.model, d, SWING_HAND, pivot, soles, com_xy)
         targets = SwingTargets(
-            pivot=pivot, handle=gap.index, landing=np.array(init.foot_pos, dtype=np.float64),
-            com_grasp=com_grasp, com_rest=np.array(init.com_pos, dtype=np.float64),
+            pivot=np.asarray(handle.pos, dtype=np.float64), handle=gap.index,
+            landing=np.array(init.foot_pos, dtype=np.float64),
+            com_rest=np.array(init.com_pos, dtype=np.float64),
             gap=(gap.x_start, gap.x_end), floor=max(before.height, after.height))
-        ctl.apply_gains(SWING_GAINS)
-        self._swing_gains = True
-        self._arm_homed = False
+        self._arm_free = None  # the walking arm weights come back at the release
+        self._released = self._arm_homed = False
         self.swing = PendulumSwing(ctl, self._grasp if self.grasp_enabled else None,
-                                   SWING_HAND, targets, SWING_TIMES)
+                                   SWING_HAND, targets, self.model, SWING_TIMES,
+                                   landed_gains=self._walk_gains)
         self.swing.begin(d)
         self._swing_t0 = float(d.time)
 
     def _end_swing(self, d: mujoco.MjData) -> None:
         """The swing has come to rest on the far tread: the next walk starts from there."""
         assert self._next is not None
-        seg, plan = self._next
-        if local_commands(self.commands, seg) != tuple(st.command for st in plan.steps):
+        span, plan = self._next
+        if local_commands(self.commands, span) != tuple(st.command for st in plan.steps):
             # replanned while hanging
-            seg, plan = self._plan_segment(seg.k0)
+            span, plan = self._plan_walk(span.k0)
         self.swing, self._next = None, None
-        if self._swing_gains:
-            self._walk_gains_back()
-        self.segment, self.plan = seg, plan
+        self.walk, self.plan = span, plan
         self._plan_changed()
         self._blend = None
         self.t0 = float(d.time)
         self.clock = self.make_clock(plan)
         self._touchdown = TouchdownGate()
-
-    def _walk_gains_back(self) -> None:
-        """The walking task weights again (after :data:`SWING_GAINS`)."""
-        ctl = self.controller
-        ctl.apply_gains(self._walk_gains)
-        ctl.ik.set_pelvis_cost(self._walk_gains.ik_pelvis_cost)
-        self._arm_free = None
-        self._set_arm_weights((True, True))
-        self._pelvis_stop = not self._pelvis_stop  # re-apply the walk's pelvis gains
-        self._swing_gains = False
 
     def _replan(self, replan: Replan, tau: float) -> None:
         """Replace the plan by one for ``replan``'s commands; the references blend from the
@@ -866,9 +814,9 @@ class ScenarioDriver:
         pinned = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
                                                                        len(old.steps)))}
         try:
-            self.segment, self.plan = self._plan_segment(self.k0, pinned)
+            self.walk, self.plan = self._plan_walk(self.k0, pinned)
         except PlanError:  # the new moves need the planted footholds elsewhere: let them move
-            self.segment, self.plan = self._plan_segment(self.k0)
+            self.walk, self.plan = self._plan_walk(self.k0)
         self._plan_changed()
         self._blend = (old, tau)
 

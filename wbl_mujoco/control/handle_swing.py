@@ -5,7 +5,6 @@ mode controller the scenario driver runs for a PM step), with the fall and conta
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -16,15 +15,19 @@ import numpy as np
 import pinocchio as pin
 
 from wbl_mujoco.control.controller import WholeBodyController
+from wbl_mujoco.control.driver import WALK_GAINS
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.grasp import GraspEvent, GraspManager, grasp_model, side_index
 from wbl_mujoco.control.pm_swing import (
+    GRASP_COM_AHEAD,
+    GRASP_COM_Y,
+    SWING_GAINS,
     TORSO_LEAN,
     Pendulum,
     PendulumSwing,
-    SwingPhase,
     SwingTargets,
     SwingTimes,
+    grasp_com,
 )
 from wbl_mujoco.control.references import CoMReference, FrameReference, TaskReferences
 from wbl_mujoco.exceptions import WblError
@@ -34,9 +37,6 @@ from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor
 from wbl_mujoco.robot.model import NV, SIDES
 from wbl_mujoco.world.scenario import Scenario
 from wbl_mujoco.world.scene import ROBOT_PREFIX, build_scene
-
-SWING_GAINS = ControllerGains(hand_weight=10.0)
-"""Gains of the swing (the stand-tuned weights, a firm hand task for the reach)."""
 
 __all__ = ["HandleSwing", "Pendulum", "SwingResult", "SwingTimes", "SWING_GAINS"]
 
@@ -129,16 +129,22 @@ class HandleSwing:
         scenario: a scenario with a cracked tread (the first crack is used).
         hand: the grasping hand (0 left, 1 right).
         stance_margin: sole centre to the near tread's edge at the start [m].
-        landing_margin: landing sole centre to the far tread's edge [m].
+        landing_margin: landing sole centre to the far tread's edge [m] (0.15 with the 1.95 m
+            handle: the faster swing, 1.08 m/s, carries the CoM past those feet and the robot
+            falls forward in the recover; 0.25 captures it).
         start_offset: (3,) initial grasp-site offset from the handle site [m].
         tuck: foot lift at mid-flight above the straight line between the treads [m].
         times: the phase durations.
+        landed_gains: task weights from the release on (None: the swing's); the walking ones
+            by default, as in the closed loop (with the swing's, the 1.09 m/s landing of the
+            1.95 m handle sinks the CoM to 0.87 m and the robot falls forward).
     """
 
     def __init__(self, scenario: Scenario, hand: int | str = "right",
-                 stance_margin: float = 0.13, landing_margin: float = 0.15,
+                 stance_margin: float = 0.13, landing_margin: float = 0.25,
                  start_offset: Sequence[float] = (-0.05, 0.0, -0.06),
-                 tuck: float = 0.35, times: SwingTimes | None = None) -> None:
+                 tuck: float = 0.35, times: SwingTimes | None = None,
+                 landed_gains: ControllerGains | None = WALK_GAINS) -> None:
         cracks = [t for t in scenario.treads if t.crack]
         if not cracks:
             raise WblError(f"scenario {scenario.name!r}: no cracked tread, nothing to swing over")
@@ -148,6 +154,7 @@ class HandleSwing:
         self.hand = side_index(hand)
         self.times = times or SwingTimes()
         self.tuck = float(tuck)
+        self.landed_gains = landed_gains
         self.scene = grasp_model(build_scene(scenario))
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
@@ -179,27 +186,19 @@ class HandleSwing:
         self.scene.reset(d)
         ik = ctl.ik
         ctl.reset(d)
+        # the grasping pose's CoM (the reach's CoM target), solved from the home pose
+        com_xy = np.r_[self.stance0[0, 0] + GRASP_COM_AHEAD, GRASP_COM_Y]
+        self.com_grasp = grasp_com(ctl, m, d, self.hand, self.pivot, self.stance0, com_xy)
         hand_task = ik.hand_tasks[self.hand]
         com_cost = np.array([10.0, 10.0, 0.01])
         feet = tuple((p.copy(), np.eye(3)) for p in self.stance0)
-        com = np.array([self.stance0[0, 0] + 0.075, -0.015, self.before.height + 1.1])
+        com = np.r_[com_xy, self.before.height + 1.1]
         hands: list[FrameReference | None] = [None, None]
         hands[self.hand] = FrameReference(self.pivot + self.start_offset)
         refs = TaskReferences(com=CoMReference(com), hands=(hands[0], hands[1]),
                               torso_rotation=pin.utils.rpyToMatrix(0.0, TORSO_LEAN, 0.0))
         hand_task.set_position_cost(50.0)
         ik.com_task.set_cost(com_cost)
-        # the grasping pose first (its CoM is the reach's CoM target), then the start pose
-        grasp_hands = list(hands)
-        grasp_hands[self.hand] = FrameReference(self.pivot)
-        ik.reset(ctl.state_map.from_data(d)[0])
-        q = ik.solve_static(dataclasses.replace(refs, hands=(grasp_hands[0], grasp_hands[1])),
-                            (feet[0], feet[1]), iterations=400)
-        probe = mujoco.MjData(m)  # kinematics of the grasping pose, off the run's data
-        ctl.state_map.to_data(q, np.zeros(NV), probe)
-        mujoco.mj_forward(m, probe)
-        self.com_grasp = probe.subtree_com[self.index.root_body].copy()
-        self.scene.reset(d)
         ik.reset(ctl.state_map.from_data(d)[0])
         q = ik.solve_static(refs, (feet[0], feet[1]), iterations=400)
         ik.com_task.set_cost(10.0)
@@ -226,8 +225,8 @@ class HandleSwing:
             pivot=self.pivot, handle=self.handle.tread, landing=self.stance1,
             com_grasp=self.com_grasp, gap=(self.before.x_end, self.after.x_start),
             floor=max(self.before.height, self.after.height))
-        swing = PendulumSwing(ctl, grasp if grasp_enabled else None, self.hand, targets,
-                              self.times, self.tuck)
+        swing = PendulumSwing(ctl, grasp if grasp_enabled else None, self.hand, targets, m,
+                              self.times, self.tuck, landed_gains=self.landed_gains)
         swing.begin(d)
         reader = ContactReader(m, idx)
         fall = FallMonitor(idx, self.scene.scenario.treads, self.standing_height)
@@ -255,8 +254,6 @@ class HandleSwing:
             if on_tick is not None:
                 on_tick(float(d.time), d, swing.phase.value)
             if stop_on_fall and any(v.monitor == "fall" or v.clause == "gap" for v in viol):
-                break
-            if swing.phase is SwingPhase.DONE:
                 break
         meas = swing.measured
         res.wall_s = time.perf_counter() - t_wall

@@ -33,6 +33,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbl_mujoco.control.controller import WholeBodyController
+from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.grasp import GraspManager
 from wbl_mujoco.control.references import (
     CoMReference,
@@ -49,7 +50,14 @@ LANDING_SINK = 0.02  # [m] the swing feet aim this far below the far tread's top
 ARM_DOWN_Y, ARM_DOWN_Z = 0.20, 0.80  # [m] released hand's final spot beside the hip (tread up)
 TORSO_LEAN = 0.3  # [rad] torso pitch of the grasping pose (leaning toward the handle)
 LATE_DESCENT = 0.3  # [m/s] a foot not down at its planned touchdown keeps going down at this
+GRASP_COM_AHEAD, GRASP_COM_Y = 0.075, -0.015  # [m] grasping pose's CoM x ahead of the soles'
+# centre and its y (leaning forward on straight legs toward the handle)
 TOUCH_AFTER = 0.6  # a swing foot may join the support after this fraction of the half period
+
+
+SWING_GAINS = ControllerGains(hand_weight=10.0)
+"""Task weights from the reach to the release: the stand-tuned ones with a firm hand task and
+no level-pelvis IK task (the grasping pose leans the pelvis with the torso)."""
 
 
 @dataclass(frozen=True)
@@ -169,7 +177,9 @@ class SwingTargets:
         pivot: (3,) the handle site.
         handle: index of the cracked tread whose handle is grasped.
         landing: (2, 3) left and right sole targets on the far tread (centre, its top).
-        com_grasp: (3,) CoM of the grasping pose (hand on the handle, feet where they stand).
+        com_grasp: (3,) CoM of the grasping pose (hand on the handle, feet where they stand),
+            or None: solved at :meth:`PendulumSwing.begin` from the stance then
+            (:func:`grasp_com`).
         com_rest: (3,) CoM at rest at the end, or None: over the landed soles at
             ``rest_height`` above the far tread.
         rest_height: CoM height above the far tread at the end when ``com_rest`` is None.
@@ -180,7 +190,7 @@ class SwingTargets:
     pivot: np.ndarray
     handle: int
     landing: np.ndarray
-    com_grasp: np.ndarray
+    com_grasp: np.ndarray | None = None
     com_rest: np.ndarray | None = None
     rest_height: float = 0.92
     gap: tuple[float, float] = (math.nan, math.nan)
@@ -285,8 +295,8 @@ def grasp_com(ctl: WholeBodyController, model: mujoco.MjModel, data: mujoco.MjDa
         hand_task.set_position_cost(saved[0])
         ik.com_task.set_cost(saved[1])
         ik.reset(q_now)
-    probe = mujoco.MjData(model)  # kinematics of the grasping pose, off the run's data
-    probe.qpos[:] = data.qpos
+    probe = mujoco.MjData(model)  # kinematics of the grasping pose on a copy, not the run
+    mujoco.mj_copyData(probe, model, data)
     ctl.state_map.to_data(q, np.zeros(NV), probe)
     mujoco.mj_forward(model, probe)
     return probe.subtree_com[ctl.index.root_body].copy()
@@ -307,12 +317,21 @@ class PendulumSwing:
         targets: where the swing goes.
         times: the phase durations.
         tuck: foot lift at mid-flight above the straight line between the treads [m].
+        model: the MuJoCo model (the grasping pose is solved on a copy of the data).
+        gains: task weights applied at :meth:`begin`.
+        landed_gains: task weights applied at the release, on both feet (None: keep
+            ``gains``): the closed loop's walking weights bring the CoM to rest over the feet.
     """
 
     def __init__(self, ctl: WholeBodyController, grasp: GraspManager | None, hand: int,
-                 targets: SwingTargets, times: SwingTimes | None = None,
-                 tuck: float = 0.35) -> None:
+                 targets: SwingTargets, model: mujoco.MjModel,
+                 times: SwingTimes | None = None, tuck: float = 0.35,
+                 gains: ControllerGains = SWING_GAINS,
+                 landed_gains: ControllerGains | None = None) -> None:
         self.ctl = ctl
+        self.model = model
+        self.gains = gains
+        self.landed_gains = landed_gains
         self.grasp = grasp
         self.hand = hand
         self.targets = targets
@@ -340,13 +359,25 @@ class PendulumSwing:
         return self.phase is SwingPhase.DONE
 
     @property
+    def released(self) -> bool:
+        """The hand has let go (recovering or standing on the far tread, or done)."""
+        return self.phase in (SwingPhase.RECOVER, SwingPhase.STAND, SwingPhase.DONE)
+
+    @property
     def hanging(self) -> bool:
         """No foot is in the support: the hand alone carries the robot."""
         return self.phase is SwingPhase.SWING and not any(self._feet_down)
 
     def begin(self, data: mujoco.MjData) -> None:
-        """Start the reach from the state in ``data``."""
-        kin = self.ctl.kin
+        """Start the reach from the state in ``data`` (the swing's gains from now on)."""
+        ctl = self.ctl
+        ctl.apply_gains(self.gains)
+        if self.targets.com_grasp is None:
+            soles = data.site_xpos[self.index.sole_sites].copy()
+            com_xy = np.r_[soles[:, 0].mean() + GRASP_COM_AHEAD, GRASP_COM_Y]
+            self.targets = dataclasses.replace(self.targets, com_grasp=grasp_com(
+                ctl, self.model, data, self.hand, self.targets.pivot, soles, com_xy))
+        kin = ctl.kin
         self._t_phase = float(data.time)
         self._hand0 = data.site_xpos[self.index.grasp_sites[self.hand]].copy()
         self._torso0 = data.xmat[self.index.torso_body].reshape(3, 3).copy()
@@ -394,6 +425,8 @@ class PendulumSwing:
             if self.grasp is not None:
                 self.grasp.release(self.hand)
                 self.grasp.update(data)
+            if self.landed_gains is not None:
+                ctl.apply_gains(self.landed_gains)
             held = False
             self._release_hand = data.site_xpos[idx.grasp_sites[self.hand]].copy()
             self._com_release = ctl.kin.com.copy()
@@ -425,6 +458,7 @@ class PendulumSwing:
                 self._hand0 + s * delta, np.eye(3),
                 np.r_[ds * delta / tm.reach, np.zeros(3)],
                 np.r_[dds * delta / tm.reach**2, np.zeros(3)])
+            assert tg.com_grasp is not None
             dc = tg.com_grasp - self._com_hold
             com = CoMReference(self._com_hold + s * dc, ds * dc / tm.reach,
                                dds * dc / tm.reach**2)
@@ -455,9 +489,7 @@ class PendulumSwing:
             side = 1.0 if hand == 0 else -1.0  # the hand comes down beside the hip
             low = np.r_[self._rest[0], self._rest[1] + side * ARM_DOWN_Y,
                         float(tg.landing[:, 2].mean()) + ARM_DOWN_Z]
-            if ph is SwingPhase.RECOVER:  # then the posture takes the arm home
-                hands[hand] = FrameReference(self._release_hand
-                                             + s * (low - self._release_hand))
+            hands[hand] = FrameReference(self._release_hand + s * (low - self._release_hand))
             r0 = self._torso_release
             torso = r0 @ pin.exp3(s * pin.log3(r0.T @ _level(r0)))
         if ph is SwingPhase.SWING:

@@ -3,11 +3,10 @@
 Variables x_0..x_K [m]: x_k is the stance foothold of step k, x_K the last landing. Each foot
 stays on its tread (the sole ``foothold_margin`` inside its edges; a stop's closing foot may
 use the whole tread), and each step's length x_{k+1} - x_k lies inside the keyframe cell
-T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds); a swing step has no length bound
-(its keyframe length is the flight over the gap). Among those, the program minimises the
-weighted L1 distance to the preferred values: the keyframe step length, then the tread centre,
-a stop's ``stop_step``, and ``pm_landing_distance`` before and beyond a ceiling handle. A
-caller's preferred footholds (``prefer``) come before all of those.
+T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds). Among those, the program minimises
+the weighted L1 distance to the preferred values: the keyframe step length, then the tread
+centre, and a stop's ``stop_step``. A caller's preferred footholds (``prefer``) come before all
+of those.
 """
 
 from __future__ import annotations
@@ -65,11 +64,6 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         margin = 0.0 if c.p is Mode.SLM else p.foothold_margin
         mm = p.foot_half_length + margin
         bounds.append((to.x_start + mm, to.x_end - mm))
-        if c.p is Mode.PM:
-            xh = treads[c.from_tread + 1].x_center
-            terms += [({k: 1.0}, xh - p.pm_landing_distance, 4.0),
-                      ({k + 1: 1.0}, xh + p.pm_landing_distance, 4.0)]
-            continue
         cell = grid.cell(c.q)
         rows.append((k, k + 1))
         lo.append(cell.l_lo + inset)

@@ -1,5 +1,5 @@
 """Hand targets (world frame [m]): free hands ride with the CoM at a fixed offset; a contact
-(ceiling handle for PM, side rail for MMCM) is reached by a minimum-jerk move that ends at the
+(the side rail of an MMCM step) is reached by a minimum-jerk move that ends at the
 contact time, held fixed while in contact, and left by a move back to the free offset."""
 
 from __future__ import annotations

@@ -18,7 +18,13 @@ from wbl_mujoco.spec.vocabulary import STOP, SWING, Keyframe, keyframes, nominal
 APEX_VELOCITY_RANGE = (0.4, 0.8)  # [m/s], outer normal levels
 STEP_LENGTH_RANGE = (0.5, 0.7)  # [m]
 STOP_VALUE = (0.0, 0.15)  # (apex velocity [m/s], step length [m]) of q = stop
-SWING_VALUE = (1.7, 0.6)  # (apex velocity [m/s], step length [m]) of q = swing (paper Fig. 7)
+SWING_VALUE = (1.1, 0.6)
+"""(apex velocity [m/s], step length [m]) of q = swing: the speed under the handle and the CoM
+travel in flight of *this* robot's swing. The paper's Fig. 7 has 1.7 m/s; a one-arm swing at
+fixed arm length from the standing grasp at the gap's edge reaches sqrt(2 g L (1 - cos th0))
+(L about 1.0 m, th0 about 0.3 rad), and 1.7 m/s would need about 1.4 m/s of CoM speed at the
+grasp (the linear PM that gets it pulls the CoM up by about 10 cm on one arm, beyond the 60 N m
+elbow). Measured on stair_crack (closed loop, 1.95 m handle): 1.05-1.09 m/s, 0.61-0.62 m."""
 
 
 @dataclass(frozen=True)

@@ -1,28 +1,25 @@
 """Lateral CoM, feet, hands and the contact schedule of a plan (after :mod:`.sagittal`).
 
 Lateral y (world frame [m]): single-foot phases follow the lateral PIPM about the stance
-foot, the hang follows the PM about the hand's y; double-support phases (launch, SLM, final
-stop) are cubic Hermite pieces (a stop: :func:`_stop_lateral`). After each single-foot phase
-the next lateral foothold comes from the Newton-Raphson search
-:func:`~.switch.lateral_foot_placement`: from the lateral state at the sagittal switch, the CoM
-on the new foot turns (lateral keyframe, ydot = 0) at the middle of its single support, shifted
-by at most a quarter of it to steer the lateral switch position back to the walking line
-y = 0. The lateral switch is then simultaneous with the sagittal one and the sway stays
-bounded. A swing step's take-off foot and hand y are solved together so that the CoM leaves
-the hang on the walking line moving towards the landing foot at the nominal lateral speed.
+foot; double-support phases (launch, SLM, final stop) are cubic Hermite pieces (a stop:
+:func:`_stop_lateral`). After each single-foot phase the next lateral foothold comes from the
+Newton-Raphson search :func:`~.switch.lateral_foot_placement`: from the lateral state at the
+sagittal switch, the CoM on the new foot turns (lateral keyframe, ydot = 0) at the middle of
+its single support, shifted by at most a quarter of it to steer the lateral switch position
+back to the walking line y = 0. The lateral switch is then simultaneous with the sagittal
+one and the sway stays bounded. Hands reach the side rail in MMCM steps and ride with the
+CoM otherwise.
 """
 
 from __future__ import annotations
 
 import math
 
-from wbl_mujoco.phase_space import geometry as geo
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.hands import hand_timelines
 from wbl_mujoco.phase_space.mode import POLY, Piece, eval_piece
 from wbl_mujoco.phase_space.pipm import PIPM
 from wbl_mujoco.phase_space.plan import ContactInterval, Plan, Timeline
-from wbl_mujoco.phase_space.pm import PM
 from wbl_mujoco.phase_space.summary import mmcm_forces, summaries
 from wbl_mujoco.phase_space.swing import Swing
 from wbl_mujoco.phase_space.switch import lateral_foot_placement
@@ -74,23 +71,20 @@ def turn_offset(p, grid_nominal: tuple[float, float]) -> tuple[float, float]:
     return c, w * c * math.sinh(w * tau)
 
 
-def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, vert, omega,
-                omega_pm) -> Plan:
+def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega) -> Plan:
     K = len(commands)
     hw = 0.5 * p.hip_width
     c, v_lat = turn_offset(p, (lay.v_nominal, lay.l_nominal))
-    entry_hyp = [m in (Mode.PIPM, Mode.MMCM, Mode.PM) for m in lay.modes] + [False]
+    entry_hyp = [m in (Mode.PIPM, Mode.MMCM) for m in lay.modes] + [False]
 
     def single(j: int) -> tuple[float, float]:
         """Single-support interval of step j on its stance foot [s]."""
         st = sag.times[j]
-        return st.t_curve, (st.grasp if lay.modes[j] is Mode.PM else st.t_out)
+        return st.t_curve, st.t_out
 
     def chain_foot(j: int) -> float:
         """Foothold y [m] of a step entered from double support at (0, side * v_lat): the
         lateral CoM turns at the middle of its single support, y_f = (v/w) coth(w T / 2)."""
-        if lay.modes[j] is Mode.PM:  # the hang, not the take-off foot, moves the CoM
-            return _side(stance_foot(j)) * hw
         t0, t1 = single(j)
         w = omega[j]
         return _side(stance_foot(j)) * v_lat / (w * math.tanh(0.5 * w * (t1 - t0)))
@@ -100,38 +94,10 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
     yp: list[Piece] = [hermite(0.0, sag.t_launch[1], 0.0, 0.0, 0.0,
                                _side(stance_foot(0)) * v_lat)]
     lat_sw: list[tuple[int, float, float, float]] = []
-    hand_y: dict[int, float] = {}
 
     def y_state(t: float) -> tuple[float, float]:
         y, yd, _ = eval_piece(yp[-1], t)
         return y, yd
-
-    def _swing_lateral(j: int, y_s: float, yd_s: float, t_sw: float) -> bool:
-        """Take-off foot y and hand y of swing step j, solved together (the lateral motion
-        is linear in both pivots) so that at the release the CoM is on the walking line
-        moving towards the landing foot at the nominal lateral switch speed."""
-        st = sag.times[j]
-
-        def final(ya: float, yh: float) -> tuple[float, float]:
-            a = PIPM(ya, omega[j])
-            a.set_initial_state(y_s, yd_s)
-            pm = PM(yh, omega_pm[j])
-            pm.set_initial_state(*a.state(st.grasp - t_sw))
-            return tuple(pm.state(st.t_out - st.grasp))
-
-        f0 = final(0.0, 0.0)
-        fa, fh = final(1.0, 0.0), final(0.0, 1.0)
-        det = (fa[0] - f0[0]) * (fh[1] - f0[1]) - (fh[0] - f0[0]) * (fa[1] - f0[1])
-        if abs(det) < 1e-9:
-            return False
-        r0, r1 = 0.0 - f0[0], _side(stance_foot(j + 1)) * v_lat - f0[1]
-        ya = (r0 * (fh[1] - f0[1]) - (fh[0] - f0[0]) * r1) / det
-        yh = ((fa[0] - f0[0]) * r1 - r0 * (fa[1] - f0[1])) / det
-        if _side(stance_foot(j)) * (ya - y_s) < 0.02 or abs(yh) > geo.HANDLE_HALF_WIDTH:
-            return False
-        Y[j], hand_y[j] = ya, yh
-        lat_sw.append((j - 1, t_sw, ya, math.nan))
-        return True
 
     def place(k: int, mode, t0: float, t_sw: float) -> None:
         """Lateral foothold of step k+1 from the lateral trajectory ``mode`` (started at t0):
@@ -141,8 +107,6 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
         if not entry_hyp[k + 1]:
             return
         y_s, yd_s = mode.state(t_sw - t0)
-        if lay.modes[k + 1] is Mode.PM and _swing_lateral(k + 1, y_s, yd_s, t_sw):
-            return
         s0, s1 = single(k + 1)
         # turn at the middle of the single support, shifted to steer the lateral switch
         # position (the walking line) half-way back to y = 0 per step: turning at
@@ -166,23 +130,6 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
             m.set_initial_state(y0, yd0)
             yp += m.pieces(st.t_curve, st.t_out - st.t_curve)
             place(k, m, st.t_curve, st.t_out)
-        elif lay.modes[k] is Mode.PM:
-            a = PIPM(Y[k], omega[k])
-            a.set_initial_state(y0, yd0)
-            yp += a.pieces(st.t_curve, st.grasp - st.t_curve)
-            yg, ydg = y_state(st.grasp)
-            if k not in hand_y:  # take-off foot fixed (after a stop): hand y alone sets
-                # the lateral velocity at the release towards the landing foot's side
-                w_t = omega_pm[k] * (st.t_out - st.grasp)
-                y_h = 0.0
-                if abs(math.sin(w_t)) > 0.2:
-                    y_h = yg + (_side(stance_foot(k + 1)) * v_lat - ydg * math.cos(w_t)) / (
-                        omega_pm[k] * math.sin(w_t))
-                hand_y[k] = min(max(y_h, -geo.HANDLE_HALF_WIDTH), geo.HANDLE_HALF_WIDTH)
-            pm = PM(hand_y[k], omega_pm[k])
-            pm.set_initial_state(yg, ydg)
-            yp += pm.pieces(st.grasp, st.t_out - st.grasp)
-            place(k, pm, st.grasp, st.t_out)
         else:
             Y[k + 1] = chain_foot(k + 1)
             over = Y[k] - _side(s) * p.stop_inside
@@ -201,7 +148,6 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
     P = [(lay.X[j], Y[j], Zt[j]) for j in range(K + 1)]
     pos = {1: P[0], 0: (feet0[0], hw, Zt[0])}
     since = {0: 0.0, 1: 0.0}
-    air: dict[int, tuple[float, tuple[float, float, float]]] = {}
     fpieces: dict[int, list[tuple]] = {0: [], 1: []}
     contacts: list[ContactInterval] = []
 
@@ -215,11 +161,8 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
         contacts.append(ContactInterval(("left_foot", "right_foot")[f], since[f], t, pos[f]))
 
     def swing(f: int, lift: float, land: float, target) -> None:
-        if f in air:
-            lift, start = air.pop(f)
-        else:
-            stance_until(f, lift)
-            start = pos[f]
+        stance_until(f, lift)
+        start = pos[f]
         fpieces[f].append(("swing", lift, land, Swing(lift, land, start, target,
                                                        peak(start, target))))
         pos[f], since[f] = target, land
@@ -230,10 +173,6 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
         if lay.modes[k] is Mode.SLM:
             lift = st.rest + p.settle_s
             swing(o, lift, lift + p.close_s, P[k + 1])
-        elif lay.modes[k] is Mode.PM:
-            swing(o, st.t_curve + p.double_support_s, st.touchdown, P[k + 1])
-            stance_until(s, st.feet_off)
-            air[s] = (st.feet_off, pos[s])
         else:
             swing(o, st.t_curve + p.double_support_s, st.t_out, P[k + 1])
     o = 1 - sK
@@ -257,12 +196,7 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
 
     for k, cmd in enumerate(commands):
         st = sag.times[k]
-        if cmd.p is Mode.PM:
-            h = pick(1, st.grasp)
-            pt = (handles[k][0], hand_y[k], handles[k][1])
-            events.append((h, st.grasp, st.release, pt, p.grasp_reach_s))
-            free_at[h] = st.release
-        elif cmd.p is Mode.MMCM:
+        if cmd.p is Mode.MMCM:
             first = pick(stance_foot(k), st.t_curve)
             offsets = (-0.15, 0.0, 0.15) if cmd.s is SysAction.LH_AH else (0.35, 0.2, 0.05)
             best: tuple | PlanError | None = None
@@ -294,7 +228,7 @@ def build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, ver
     plan = Plan(steps=steps, segments=sag.segments, x_pieces=sag.pieces, y_pieces=yp,
                 z_pieces=zp, path=path, feet=feet, hands=hands, contacts=contacts,
                 t_end=sag.t_end,
-                extras={"omega": list(omega), "omega_pm": dict(omega_pm), "turn_offset": c,
-                        "lateral_switches": lat_sw, "handles": dict(handles), "vertical": vert})
+                extras={"omega": list(omega), "turn_offset": c, "lateral_switches": lat_sw,
+                        "vertical": vert})
     plan.extras["mmcm_forces"] = forces
     return plan

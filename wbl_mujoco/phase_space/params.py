@@ -41,13 +41,11 @@ class PlannerParams:
         initial_hold_s: standing still at t = 0 before the launch.
         initial_stance_offset: first stance foot ahead of the start tread's centre.
         initial_rear_gap: the other foot this far behind it at t = 0 (kept on the tread).
-        pm_landing_distance: landing foothold of a swing step this far beyond the handle.
         launch_fraction: the CoM starts the launch at this fraction of the foot gap.
         end_hold_s: standing still at the end (after the closing swing's settle; it holds
             the lateral shift to the middle of the feet, ``stop_shift_s``, and a rest after).
         blend_halfwidth: half width in x of the parabolic blends of the CoM height path.
         reach_s: duration of a hand reach to (and back from) a rail contact.
-        grasp_reach_s: duration of the reach up to the ceiling handle.
         mass: robot mass [kg] (MMCM forces). mu: friction coefficient of feet and hands.
         handle_height, rail_y, rail_height, foot_half_length: see :mod:`geometry`.
         foothold_margin: extra distance of a sole from a tread edge.
@@ -69,13 +67,14 @@ class PlannerParams:
     human_margin_s: float = 1.0
     initial_hold_s: float = 0.3
     initial_stance_offset: float = 0.0
-    initial_rear_gap: float = 0.25
-    pm_landing_distance: float = 0.6
+    initial_rear_gap: float = 0.17  # 0.25 put the rear foot 0.25 m back when the first
+    # stance moves ahead of the tread centre (the walk to a gap edge): an 0.85 m first swing in
+    # 0.37 s that landed 2.3 cm short (stair_crack step 1 apex 0.74 m/s, cell [0.5, 0.7]); from
+    # the centre of a 0.6 m tread the rear foot was clamped at 0.17 m behind anyway
     launch_fraction: float = 0.7
     end_hold_s: float = 0.8
     blend_halfwidth: float = 0.04
     reach_s: float = 0.6  # 0.4: the reach for a push in single support tips the robot
-    grasp_reach_s: float = 0.8
     mass: float = 60.0
     mu: float = 0.8
     handle_height: float = geo.HANDLE_HEIGHT

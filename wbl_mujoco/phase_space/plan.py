@@ -6,17 +6,18 @@ Conventions (world frame: x forward, y left, z up [m]; plan time t [s]):
   stance foot (the right foot) ahead and the left foot behind; ``initial_state`` gives the
   CoM and the feet. The plan ends at rest in double support on the last tread (t_end).
 - Step k occupies ``step_intervals[k]`` = (t_start, t_end): from the contact switch that
-  made its stance foot the support to the switch that ends it (its swing foot lands, or for
-  a swing step the hand releases the handle). The stance foot of step k is the right foot
+  made its stance foot the support to the switch that ends it (its swing foot lands). The
+  steps are walking steps (PIPM, MMCM, SLM): a swing (PM) lies between two plans
+  (:mod:`.walks`). The stance foot of step k is the right foot
   for even k and the left foot for odd k. After the last step, until t_end, the reference's
   ``k`` is len(steps) (the final stop).
 - Feet and hands are indexed 0 = left, 1 = right; contact flags are
   (left foot, right foot, left hand, right hand). Foot targets are sole centres (soles flat,
   yaw 0); hand targets are grasp-site positions.
-- ``extras``: "omega" (per step [rad/s]), "omega_pm" (per swing step), "handles" (step:
-  (x, z) of the bar axis [m]), "turn_offset" c [m], "lateral_switches" (k, t_switch [s],
-  next lateral foothold y [m], planned lateral turn time [s] or NaN), "vertical" (MMCM step:
-  (z0 [m], zdot0 [m/s], a_z [m/s^2])), "mmcm_forces" (MMCM step: [(t, hand, ContactForces)]).
+- ``extras``: "omega" (per step [rad/s]), "turn_offset" c [m], "lateral_switches" (k,
+  t_switch [s], next lateral foothold y [m], planned lateral turn time [s]), "vertical" (MMCM
+  step: (z0 [m], zdot0 [m/s], a_z [m/s^2])), "mmcm_forces" (MMCM step: [(t, hand,
+  ContactForces)]).
 """
 
 from __future__ import annotations
@@ -97,10 +98,8 @@ class PlannedStep:
         stance: stance foot (0 left, 1 right) and ``foothold`` its position [m].
         landing: where the swing foot lands at the end of the step [m].
         apex_velocity: CoM xdot [m/s] where the CoM passes over the stance foot (PIPM, MMCM),
-            under the handle (PM), or the rest velocity 0 (SLM).
-        step_length: landing x - stance x [m] (PIPM, MMCM, SLM); for PM the CoM travel while
-            no foot touches (the flight over the gap).
-        grasp, release: handle grasp and release times [s] (PM), else None.
+            or the rest velocity 0 (SLM).
+        step_length: landing x - stance x [m].
     """
 
     command: StepCommand
@@ -111,8 +110,6 @@ class PlannedStep:
     landing: tuple[float, float, float]
     apex_velocity: float
     step_length: float
-    grasp: float | None = None
-    release: float | None = None
 
 
 class Timeline:

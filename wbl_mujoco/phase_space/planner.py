@@ -1,8 +1,12 @@
-"""Plan a whole scenario: step commands + treads -> a :class:`~.plan.Plan`.
+"""Plan a walk: step commands + treads -> a :class:`~.plan.Plan`.
+
+The commands are walking steps (PIPM, MMCM, SLM) from rest to rest. A swing (PM) is no step
+of such a plan: a sequence with swings is planned as the walks between them
+(:func:`~.walks.plan_walks`), the swing itself is run by its mode controller.
 
 1. Footholds (:mod:`.footholds`): step k's stance foot stands on ``from_tread`` at x_k; its
-   swing foot lands at x_{k+1} on ``to_tread`` (the same tread for a stop, the tread after the
-   gap for a swing), every step length inside its keyframe cell, every sole on its tread.
+   swing foot lands at x_{k+1} on ``to_tread`` (the same tread for a stop), every step length
+   inside its keyframe cell, every sole on its tread.
 2. Sagittal x(t) (:mod:`.sagittal`) and the CoM height (:mod:`.path`): the CoM surface of each
    step is the line through the heights of the foothold chain (x_j, z_j + com_height) at its
    switch positions; omega_k = sqrt(g / z_apex) follows from that line, so the two are solved
@@ -29,7 +33,7 @@ from wbl_mujoco.phase_space.path import HeightPath
 from wbl_mujoco.phase_space.pipm import hyperbolic_time_to
 from wbl_mujoco.phase_space.plan import PATH, Plan
 from wbl_mujoco.phase_space.sagittal import Layout, Sagittal, build_sagittal
-from wbl_mujoco.spec.vocabulary import EnvAction, Mode
+from wbl_mujoco.spec.vocabulary import Mode
 from wbl_mujoco.world.scenario import Tread
 
 
@@ -43,12 +47,12 @@ def safe_x(tread: Tread, x: float, p: PlannerParams) -> float:
 def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
     if not commands:
         raise PlanError("no steps to plan")
-    if commands[-1].p in (Mode.PM, Mode.SLM):
-        raise PlanError(f"the last step {commands[-1].k} is a {commands[-1].p} step: a swing "
-                        "or a stop needs the step after it (its landing, its relaunch)")
     for i, c in enumerate(commands):
         if c.k != i:
             raise PlanError(f"step commands must be numbered 0..K-1; position {i} has k={c.k}")
+        if c.p is Mode.PM:
+            raise PlanError(f"step {i} is a swing (PM): plan_steps plans walks; plan the walks "
+                            "around a swing with phase_space.walks.plan_walks")
         if not (0 <= c.from_tread < len(treads) and 0 <= c.to_tread < len(treads)):
             raise PlanError(f"step {i}: tread {c.from_tread} -> {c.to_tread} out of range")
         if i > 0 and c.from_tread != commands[i - 1].to_tread:
@@ -56,31 +60,25 @@ def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
                             f"{commands[i - 1].to_tread}")
         if treads[c.to_tread].crack:
             raise PlanError(f"step {i} lands on cracked tread {c.to_tread}")
-        if c.e is EnvAction.SC and not treads[c.from_tread + 1].crack:
-            raise PlanError(f"step {i} swings over tread {c.from_tread + 1}, which is no gap")
+    if commands[-1].p is Mode.SLM:
+        raise PlanError(f"the last step {commands[-1].k} is a {commands[-1].p} step: a stop "
+                        "needs the step after it (its relaunch)")
 
 
 def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
             p: PlannerParams, waits: Mapping[int, float] | None = None,
             pinned: Mapping[int, float] | None = None,
             prefer: Mapping[int, float] | None = None
-            ) -> tuple[Layout, list[float], dict[int, tuple[float, float]],
-                       tuple[float, float]]:
+            ) -> tuple[Layout, list[float], tuple[float, float]]:
     c0 = commands[0].from_tread
     X = plan_footholds(commands, treads, grid, p, pinned, prefer)
     x0 = X[0]
     Zt = [treads[c0].height] + [treads[c.to_tread].height for c in commands]
-    v, l = [], []
-    handles: dict[int, tuple[float, float]] = {}
+    v: list[float] = []
     hold: dict[int, float] = {}
     for c in commands:
-        vk, lk = grid.value(c.q)
-        v.append(vk)
-        l.append(lk)
-        if c.p is Mode.PM:
-            gap = treads[c.from_tread + 1]
-            handles[c.k] = (gap.x_center, treads[c.from_tread].height + p.handle_height)
-        elif c.p is Mode.SLM:
+        v.append(grid.value(c.q)[0])
+        if c.p is Mode.SLM:
             if waits is not None and c.k in waits:
                 wait = waits[c.k]
             else:
@@ -89,9 +87,9 @@ def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyf
             hold[c.k] = 2 * p.settle_s + p.close_s + wait + p.human_margin_s
     rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
     x_rest0 = x0 - p.launch_fraction * (x0 - rear)
-    lay = Layout([c.p for c in commands], X, v, l, {k: h[0] for k, h in handles.items()},
-                 hold, x_rest0, *map(float, grid.value(grid.nominal)))
-    return lay, Zt, handles, (rear, x0)
+    lay = Layout([c.p for c in commands], X, v, hold, x_rest0,
+                 *map(float, grid.value(grid.nominal)))
+    return lay, Zt, (rear, x0)
 
 
 def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
@@ -143,7 +141,8 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
                waits: Mapping[int, float] | None = None,
                pinned: Mapping[int, float] | None = None,
                prefer: Mapping[int, float] | None = None) -> Plan:
-    """Plan the steps ``commands`` over ``treads`` (see the module docstring).
+    """Plan the walking steps ``commands`` over ``treads`` (see the module docstring); a PM
+    command is a PlanError (plan the walks around a swing with :func:`~.walks.plan_walks`).
 
     ``waits`` maps an SLM step k to the time [s] it waits at rest for the way to clear (beyond
     the settle and closing phases); without an entry the wait is the announced ``human_s`` of
@@ -155,16 +154,14 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     grid = grid or KeyframeGrid()
     p = params or PlannerParams()
     _check(commands, treads)
-    lay, Zt, handles, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer)
+    lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
     omega = [w0] * K
-    omega_pm = {k: math.sqrt(p.g / (zh - Zt[k] - p.com_height)) for k, (_, zh) in handles.items()}
     for _ in range(20):
-        sag = build_sagittal(lay, p, omega, omega_pm, w0)
+        sag = build_sagittal(lay, p, omega, w0)
         path, zp, vert = _height(sag, lay, Zt, p)
         new = list(omega)
-        new_pm = dict(omega_pm)
         for k in range(K):
             if lay.modes[k] is Mode.SLM:
                 continue
@@ -177,16 +174,12 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
                 new[k] = math.sqrt((p.g + a_z) / z_apex)
             else:
                 new[k] = math.sqrt(p.g / z_apex)
-            if lay.modes[k] is Mode.PM:
-                new_pm[k] = math.sqrt(p.g / (handles[k][1] - path.eval(handles[k][0])[0]))
-        change = max([abs(a - b) for a, b in zip(new, omega, strict=True)]
-                     + [abs(new_pm[k] - omega_pm[k]) for k in omega_pm])
-        omega, omega_pm = new, new_pm
+        change = max(abs(a - b) for a, b in zip(new, omega, strict=True))
+        omega = new
         if change < 1e-9:
             break
     else:
         raise PlanError("CoM surface and omegas did not converge")
-    sag = build_sagittal(lay, p, omega, omega_pm, w0)
+    sag = build_sagittal(lay, p, omega, w0)
     path, zp, vert = _height(sag, lay, Zt, p)
-    return build_limbs(commands, treads, p, lay, Zt, handles, feet0, sag, path, zp, vert,
-                       omega, omega_pm)
+    return build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)

@@ -3,23 +3,19 @@
 For footholds x_k [m] and keyframe values (v_k [m/s], l_k [m]) the CoM x(t) is built forward
 in time from rest: a launch (SLM law) to the apex of step 0, then per step the mode's phase
 curve until it meets the next step's entry curve (a PIPM hyperbola at its keyframe apex, or the
-stop branch of an SLM), and a final stop. PM steps reach the handle from a PIPM phase over
-the take-off foot (grasp = first crossing before the flight) and release onto the landing
-foot's PIPM (release = the crossing after the flight), the flight (no foot in contact) being
-the keyframe's step length centred under the handle.
+stop branch of an SLM), and a final stop. The steps are walking steps (PIPM, MMCM, SLM): a
+swing (PM) is planned around, between walks (:mod:`.walks`).
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.mmcm import MMCM
 from wbl_mujoco.phase_space.mode import LocomotionMode, Piece
 from wbl_mujoco.phase_space.pipm import PIPM
 from wbl_mujoco.phase_space.plan import Segment
-from wbl_mujoco.phase_space.pm import PM
 from wbl_mujoco.phase_space.slm import SLM
 from wbl_mujoco.phase_space.switch import contact_switch
 from wbl_mujoco.spec.vocabulary import Mode
@@ -32,13 +28,10 @@ class Layout:
     modes: list[Mode]  # p_k
     X: list[float]  # stance foothold x of step k, X[K] = last landing [m]
     v: list[float]  # keyframe apex velocity [m/s]
-    l: list[float]  # keyframe step length [m]
-    handle_x: dict[int, float]  # PM steps: handle x [m]
     hold_s: dict[int, float]  # SLM steps: time at rest [s]
     x_rest0: float  # CoM x at t = 0 [m]
     v_nominal: float
     l_nominal: float
-    omega_pm: dict[int, float] = field(default_factory=dict)
 
 
 @dataclass
@@ -46,10 +39,6 @@ class StepTimes:
     t_in: float = 0.0
     t_curve: float = 0.0  # start of the step's own phase curve (after the launch for k = 0)
     t_out: float = 0.0
-    grasp: float | None = None
-    feet_off: float | None = None
-    touchdown: float | None = None
-    release: float | None = None
     rest: float | None = None  # SLM: CoM at rest
     launch: float | None = None  # SLM: launch starts
 
@@ -68,17 +57,7 @@ class Sagittal:
 
 
 def _entry_velocity(lay: Layout, j: int) -> float:
-    """Apex velocity [m/s] of the curve a step is entered on: the keyframe's, or for a swing
-    step the PIPM over the take-off foot, at least fast enough to meet the swing's pendulum
-    curve before the flight starts (x_h - l/2)."""
-    if lay.modes[j] is Mode.PM:
-        prev = lay.modes[j - 1] if j > 0 else None
-        base = lay.v[j - 1] if prev in (Mode.PIPM, Mode.MMCM) else lay.v_nominal
-        # the pendulum curve xd^2 = v_s^2 - w_pm^2 (x - x_h)^2 must still be below the PIPM
-        # curve at the take-off foot, or the two do not cross before the flight
-        w_pm = lay.omega_pm.get(j, 3.0)
-        need = lay.v[j] ** 2 - w_pm**2 * (lay.X[j] - lay.handle_x[j]) ** 2
-        return max(base, math.sqrt(need + 0.05)) if need > 0.0 else base
+    """Apex velocity [m/s] of the curve step j is entered on: its keyframe's."""
     return lay.v[j]
 
 
@@ -86,11 +65,7 @@ def _stop_decel(lay: Layout, j: int, rest: float, p) -> float:
     """Stop deceleration [m/s^2] of an SLM entered from step j-1: ``stop_decel``, raised when
     needed so that the stop branch xd^2 = 2 a (rest - x) starts above the previous step's apex
     (then the two curves cross between its foot and the rest position)."""
-    if lay.modes[j - 1] is Mode.PM:  # the release is after the flight, x_h + l/2
-        x_b = lay.handle_x[j - 1] + 0.5 * lay.l[j - 1]
-        v2 = lay.v[j - 1] ** 2 - lay.omega_pm.get(j - 1, 3.0) ** 2 * (0.5 * lay.l[j - 1]) ** 2
-    else:
-        x_b, v2 = lay.X[j - 1], lay.v[j - 1] ** 2
+    x_b, v2 = lay.X[j - 1], lay.v[j - 1] ** 2
     d = rest - x_b
     return max(p.stop_decel, 1.5 * v2 / (2.0 * d)) if d > 0 else p.stop_decel
 
@@ -101,12 +76,10 @@ def _hyperbola(lay: Layout, j: int, omega: float) -> PIPM:
     return m
 
 
-def build_sagittal(lay: Layout, p, omega: list[float], omega_pm: dict[int, float],
-                   omega_final: float) -> Sagittal:
+def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sagittal:
     """x(t) of the whole plan for per-step omegas [rad/s] (``p``: PlannerParams)."""
     K = len(lay.modes)
     final_rest = lay.X[K] + p.slm_rest_offset
-    lay.omega_pm = omega_pm
 
     def entry(j: int) -> tuple[LocomotionMode, float]:
         """Entry curve of step j (j == K: the final stop) and the bracket end [m]."""
@@ -138,7 +111,7 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_pm: dict[int, float
 
     # launch from rest to the apex of step 0
     launch = SLM()
-    if lay.modes[0] not in (Mode.PIPM, Mode.MMCM, Mode.PM):
+    if lay.modes[0] not in (Mode.PIPM, Mode.MMCM):
         raise PlanError(f"step 0: cannot start with mode {lay.modes[0]}")
     launch.set_parameters(lay.x_rest0, p.stop_decel, p.initial_hold_s,
                           (lay.X[0], _entry_velocity(lay, 0)))
@@ -165,26 +138,6 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_pm: dict[int, float
             if pk is Mode.MMCM:
                 mmcm[k] = (state[0], state[1], s_out.x, s_out.xd)
             knots.append((x_out, True))
-        elif pk is Mode.PM:
-            a = PIPM(lay.X[k], omega[k])
-            a.set_initial_state(*state)
-            xh, half = lay.handle_x[k], 0.5 * lay.l[k]
-            pm = PM(xh, omega_pm[k])
-            pm.set_apex(lay.v[k])
-            x_g = contact_switch(a, pm, state[0] + 1e-9, xh - half)
-            d1 = a.time_to(x_g)
-            add(k, a, t, d1, Mode.PIPM, ["reach handle"])
-            st.grasp = t + d1
-            pm.set_initial_state(x_g, math.sqrt(pm.phase_velocity_sq(x_g)))
-            x_r = contact_switch(pm, nxt, xh + half, hi)
-            d2 = pm.time_to(x_r)
-            add(k, pm, t + d1, d2, Mode.PM, ["hang"])
-            st.feet_off = t + d1 + pm.time_to(xh - half)
-            st.touchdown = t + d1 + pm.time_to(xh + half)
-            st.release = t + d1 + d2
-            knots += [(x_g, True), (x_r, True)]
-            dur = d1 + d2
-            s_out = pm.state(d2)
         else:  # SLM
             m, rest = entry(k)
             m.set_initial_state(*state)

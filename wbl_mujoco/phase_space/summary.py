@@ -31,26 +31,15 @@ def summaries(commands, lay, sag, P) -> list[PlannedStep]:
         q = max((q for q in pieces if q.t0 <= t), key=lambda q: q.t0)
         return eval_piece(q, t)[1]
 
-    def x_at(t: float) -> float:
-        q = max((q for q in pieces if q.t0 <= t), key=lambda q: q.t0)
-        return eval_piece(q, t)[0]
-
     for k, cmd in enumerate(commands):
         st = sag.times[k]
-        grasp = release = None
         if cmd.p is Mode.SLM:
             apex, length = 0.0, P[k + 1][0] - P[k][0]
-        elif cmd.p is Mode.PM:
-            t_h = _x_time(pieces, st.grasp, st.release, lay.handle_x[k])
-            apex = xd_at(t_h)
-            length = x_at(st.touchdown) - x_at(st.feet_off)
-            grasp, release = st.grasp, st.release
         else:
             apex = xd_at(_x_time(pieces, st.t_curve, st.t_out, lay.X[k]))
             length = P[k + 1][0] - P[k][0]
         out.append(PlannedStep(cmd, st.t_in, st.t_out, 1 if k % 2 == 0 else 0, P[k], P[k + 1],
-                               apex,
-                               length, grasp, release))
+                               apex, length))
     return out
 
 

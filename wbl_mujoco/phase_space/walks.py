@@ -1,0 +1,119 @@
+"""Walks between swings: how a step sequence is planned around its PM steps.
+
+The phase-space planner (:func:`~wbl_mujoco.phase_space.planner.plan_steps`) plans walking
+steps (PIPM, MMCM, SLM) as one trajectory from rest to rest. A PM step is a swing from the
+ceiling handle run from a standing start by its mode controller
+(:class:`~wbl_mujoco.control.pm_swing.PendulumSwing`): with one arm at fixed length the swing
+reaches about 1.1 m/s under the handle (``SWING_VALUE``), too slow to carry the CoM from the
+handle into a walking step. So a sequence is planned as *walks*: the steps up to a PM step are
+one walk whose final stop puts the feet at the gap's edge (:func:`edge_foothold`); the swing
+takes the robot from there to rest on the far tread, on the feet where the next walk starts
+(:data:`SWING_LANDING_MARGIN`, :data:`LANDING_STAGGER`); and so on. Step indices stay global
+(the discrete trace); each walk is planned with its commands renumbered from 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from wbl_mujoco.phase_space.commands import StepCommand
+from wbl_mujoco.phase_space.errors import PlanError
+from wbl_mujoco.phase_space.keyframes import KeyframeGrid
+from wbl_mujoco.phase_space.params import PlannerParams
+from wbl_mujoco.phase_space.plan import Plan
+from wbl_mujoco.phase_space.planner import plan_steps
+from wbl_mujoco.spec.vocabulary import Mode
+from wbl_mujoco.world.scenario import Tread
+
+SWING_LANDING_MARGIN = 0.15
+"""The rear sole lands this far [m] beyond the far tread's near edge."""
+
+LANDING_STAGGER = 0.15
+"""The front sole lands this far [m] ahead of the rear one: the next walk's first stance foot
+and the one behind it (that walk's :attr:`PlannerParams.initial_rear_gap`), as after a stop."""
+
+
+@dataclass(frozen=True)
+class WalkSpan:
+    """Steps k0..k1-1 of a step sequence walked as one plan.
+
+    Attributes:
+        k0: global index of its first step.
+        k1: one past its last step: the PM step that follows it, or the sequence's length.
+        swing_after: a PM step (k1) follows the walk.
+    """
+
+    k0: int
+    k1: int
+    swing_after: bool
+
+    def local(self, k: int) -> int:
+        """The walk's own index of global step k."""
+        return k - self.k0
+
+
+def span_at(commands: Sequence[StepCommand], k0: int) -> WalkSpan:
+    """The walk starting at step ``k0``: up to the next PM step or the end."""
+    k1 = next((c.k for c in commands[k0:] if c.p is Mode.PM), len(commands))
+    return WalkSpan(k0, k1, k1 < len(commands))
+
+
+def local_commands(commands: Sequence[StepCommand], span: WalkSpan) -> tuple[StepCommand, ...]:
+    """The walk's commands, renumbered from 0 (the planner's numbering)."""
+    return tuple(dataclasses.replace(c, k=c.k - span.k0) for c in commands[span.k0:span.k1])
+
+
+def local_waits(waits: Mapping[int, float], span: WalkSpan) -> dict[int, float]:
+    """SLM waits of the walk's steps, keyed by the walk's own index."""
+    return {k - span.k0: w for k, w in waits.items() if span.k0 <= k < span.k1}
+
+
+def edge_foothold(tread: Tread, p: PlannerParams) -> float:
+    """The foothold x [m] nearest the tread's far edge that keeps the sole on it (the stance
+    a swing starts from: the handle hangs over the gap beyond that edge)."""
+    return tread.x_end - (p.foot_half_length + p.foothold_margin)
+
+
+def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
+              grid: KeyframeGrid, params: PlannerParams,
+              waits: Mapping[int, float] | None = None,
+              pinned: Mapping[int, float] | None = None) -> tuple[WalkSpan, Plan]:
+    """Plan the walk that starts at global step ``k0`` (module docstring): up to the next PM
+    step, ending with the feet at the gap's edge; after a swing (``k0`` > 0 following a PM
+    step), from the landing stance. ``waits`` (global step -> SLM wait [s]) and ``pinned``
+    (the walk's own index -> foothold x [m]) as in :func:`plan_steps`."""
+    span = span_at(commands, k0)
+    if span.k1 == k0:
+        raise PlanError(f"step {k0}: a swing needs a walking step before it (to the gap's "
+                        "edge) and the robot does not stand there")
+    if span.swing_after and span.k1 == len(commands) - 1:
+        raise PlanError(f"the last step {span.k1} is a swing: it needs the step after it (its "
+                        "landing)")
+    cmds = local_commands(commands, span)
+    pins = dict(pinned or {})
+    p = params
+    if k0 > 0 and commands[k0 - 1].p is Mode.PM:
+        start = treads[cmds[0].from_tread]
+        pins.setdefault(0, start.x_start + SWING_LANDING_MARGIN + LANDING_STAGGER)
+        p = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
+    prefer = {len(cmds): edge_foothold(treads[cmds[-1].to_tread], p)} if span.swing_after \
+        else {}
+    plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer)
+    return span, plan
+
+
+def plan_walks(commands: Sequence[StepCommand], treads: Sequence[Tread],
+               grid: KeyframeGrid | None = None, params: PlannerParams | None = None,
+               waits: Mapping[int, float] | None = None) -> tuple[tuple[WalkSpan, Plan], ...]:
+    """Every walk of ``commands`` in order (the swings between them are not planned here)."""
+    grid = grid or KeyframeGrid()
+    params = params or PlannerParams()
+    out: list[tuple[WalkSpan, Plan]] = []
+    k0 = 0
+    while k0 < len(commands):
+        span, plan = plan_walk(commands, k0, treads, grid, params, waits)
+        out.append((span, plan))
+        k0 = span.k1 + 1
+    return tuple(out)
