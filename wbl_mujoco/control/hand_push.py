@@ -46,7 +46,6 @@ from wbl_mujoco.control.references import FrameReference
 from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.phase_space import Plan
-from wbl_mujoco.phase_space.hands import HAND_OFFSET
 from wbl_mujoco.robot.model import GRASP_SITES, HAND_BODIES
 from wbl_mujoco.spec.vocabulary import Mode
 
@@ -194,8 +193,11 @@ class HandPushGate:
                                       vel)
             if p.t1 <= tau < p.t1 + T:
                 u = (tau - p.t1) / T
-                free = np.asarray(com) + np.asarray(HAND_OFFSET[hand])
-                dfree = np.asarray(com_vel, dtype=float)
+                # toward the planner's hand reference (its move back to the free offset, at
+                # the planner's pace): straight to c + o_h within approach_s swung the arm
+                # 0.7 m forward in 0.25 s after a push and tipped the CoM ahead
+                free = np.asarray(ref.position, dtype=float)
+                dfree = np.asarray(ref.velocity[:3], dtype=float)
                 goal = self.contact_target(p, rotation)
                 keep = np.zeros(3)  # the share of the contact target, per axis
                 dkeep = np.zeros(3)
