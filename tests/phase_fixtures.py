@@ -60,3 +60,14 @@ def cracked() -> tuple[list[Tread], list[StepCommand]]:
 def flat(n: int = 6, v: int = 1) -> tuple[list[Tread], list[StepCommand]]:
     treads = make_treads([(0.0, 0.6, False, None)] * (n + 1))
     return treads, [cmd(k, E.MU, Keyframe(v, 1), k, k + 1) for k in range(n)]
+
+
+def cracked_stop(human_s: float = 2.0) -> tuple[list[Tread], list[StepCommand]]:
+    """Flat treads with a gap (tread 2), the swing over it (step 1, PM) and a human right after
+    it (on tread 4, for ``human_s``): the walk after the swing starts with the stop (step 2)."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, False, None),
+                          (0.0, 0.6, True, None), (0.05, 0.6, False, None),
+                          (0.0, 0.6, False, human_s), (0.0, 0.6, False, None)])
+    steps = [(E.MU, Keyframe(1, 1), 0, 1), (E.SC, SWING, 1, 3), (E.HA, STOP, 3, 3),
+             (E.MU, Keyframe(1, 1), 3, 4), (E.MU, Keyframe(1, 1), 4, 5)]
+    return treads, [cmd(k, *s) for k, s in enumerate(steps)]

@@ -12,7 +12,7 @@ import pytest
 from phase_fixtures import STOP, E, cmd, cracked, flat, make_treads, mixed
 from scipy.optimize import brentq
 
-from wbl_mujoco.phase_space import KeyframeGrid, PlanError, StepCommand, plan_steps
+from wbl_mujoco.phase_space import KeyframeGrid, PlanError, PlannerParams, StepCommand, plan_steps
 from wbl_mujoco.phase_space.mode import HYP, eval_piece
 from wbl_mujoco.phase_space.walks import plan_walks
 from wbl_mujoco.spec.vocabulary import Keyframe, Mode, SysAction
@@ -128,6 +128,61 @@ def test_slm_comes_to_rest_waits_and_launches(plan, treads) -> None:
         assert r.contacts[:2] == (True, True)
         assert r.foot_pos[0][2] == pytest.approx(r.foot_pos[1][2])
         assert abs(r.foot_pos[0][0] - r.foot_pos[1][0]) == pytest.approx(st.step_length)
+
+
+def _starts_in_a_stop():
+    """A stop as the first step (a human on tread 1), an MMCM relaunch up a huge rise, a walk."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.15, 0.6, False, 1.5),
+                          (0.0, 0.6, False, None), (0.0, 0.6, False, None)])
+    commands = [cmd(0, E.HA, STOP, 0, 0), cmd(1, E.HU, Keyframe(0, 1), 0, 1),
+                cmd(2, E.MU, Keyframe(1, 1), 1, 2), cmd(3, E.MU, Keyframe(1, 1), 2, 3)]
+    return treads, commands
+
+
+def test_plan_steps_can_start_in_a_stop_and_relaunch_from_it() -> None:
+    treads, commands = _starts_in_a_stop()
+    p = plan_steps(commands, treads, GRID)
+    par = PlannerParams()
+    st, nxt = p.steps[0], p.steps[1]
+    assert nxt.command.p is Mode.MMCM
+    r0 = p.initial_state
+    assert r0.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+    assert r0.contacts == (True, True, False, False)
+    assert r0.foot_pos[1] == pytest.approx(st.foothold) and r0.foot_pos[0] == pytest.approx(
+        st.landing)
+    assert r0.com_pos[0] == pytest.approx(st.foothold[0] + par.slm_rest_offset)
+    assert r0.com_pos[2] == pytest.approx(par.com_height)
+    # at rest for the stand, the settle and closing terms, the human's time and the margin
+    launch = next(s for s in p.segments if s.k == 0 and s.label == "launch")
+    assert launch.t0 == pytest.approx(par.initial_hold_s + 2 * par.settle_s + par.close_s
+                                      + treads[1].human_s + par.human_margin_s, abs=1e-12)
+    ts = np.linspace(0.0, st.t_end, 1500)
+    speeds = np.array([p.com(t)[1][0] for t in ts])
+    assert np.all(np.abs(speeds[ts < launch.t0]) < 1e-12) and np.all(speeds >= -1e-12)
+    # no foot moves before the relaunch's step; step 1 starts on the closed foot
+    assert all(c.t0 == 0.0 and c.t1 > st.t_end for c in _foot_contacts(p) if c.t0 == 0.0)
+    assert nxt.foothold == pytest.approx(st.landing)
+    c, cv, _ = p.com(st.t_end)
+    assert (c[0], cv[0]) == pytest.approx((nxt.foothold[0], GRID.value(nxt.command.q)[0]),
+                                          abs=1e-9)
+    # every step inside its cell (the stop: apex 0 at rest, step length the closed foot's)
+    for s in p.steps:
+        assert GRID.cell(s.command.q).contains(s.apex_velocity, s.step_length)
+    assert st.step_length == pytest.approx(r0.foot_pos[0][0] - r0.foot_pos[1][0])
+    assert min(abs(v) for v in speeds) == st.apex_velocity == 0.0
+    # continuous, and the lateral sway and feet as bounded as a walk's
+    for t in _boundaries(p):
+        a, b = p.sample(t - 1e-9), p.sample(t + 1e-9)
+        assert np.max(np.abs(a.com_pos - b.com_pos)) < 1e-6, t
+        assert np.max(np.abs(a.com_vel - b.com_vel)) < 1e-5, t
+        assert np.max(np.abs(a.foot_pos - b.foot_pos)) < 1e-6, t
+    ys = np.array([p.com(t)[0][1] for t in np.linspace(0, p.t_end, 2000)])
+    feet = np.array([s.foothold[1] for s in p.steps])
+    assert np.max(np.abs(ys)) < 0.2 and np.max(np.abs(feet)) < 0.3
+    assert np.all(np.abs(np.diff(feet)) > 0.1)
+    # a stop alone still needs its relaunch
+    with pytest.raises(PlanError, match="needs the step after it"):
+        plan_steps(commands[:1], treads, GRID)
 
 
 def test_mmcm_contact_forces_lie_inside_their_cones(plan) -> None:
@@ -280,21 +335,11 @@ def test_paper_fig6_scenario_plans_inside_every_cell() -> None:
             assert GRID.cell(st.command.q).contains(st.apex_velocity, st.step_length)
 
 
-WALK_LIMITS = {
-    11: "the walk after the last swing starts with a fast step (q2_1) right before a stop: "
-        "from rest its lateral foothold comes out at -0.333 m (limbs.chain_foot over a 0.72 s "
-        "single support)",
-    29: "a stop right after a swing: the walk after it would start with an SLM step, which "
-        "plan_steps cannot start from rest",
-}
-
-
 @pytest.mark.parametrize("seed", [
     3,
-    pytest.param(11, marks=pytest.mark.xfail(reason=WALK_LIMITS[11], raises=AssertionError,
-                                             strict=True)),
-    pytest.param(29, marks=pytest.mark.xfail(reason=WALK_LIMITS[29], raises=PlanError,
-                                             strict=True)),
+    11,  # a fast first step right before a stop: its lateral foothold bounded (MAX_ENTRY_FOOT)
+    29,  # a stop right after a swing: the walk after it starts in the stop's hold; the first
+    # walk ends with a fast step right after a stop (bounded as seed 11's)
 ])
 def test_random_scenarios_plan_inside_every_cell_with_bounded_sway(seed: int) -> None:
     from wbl_mujoco.phase_space import commands_from_steps

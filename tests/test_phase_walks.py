@@ -5,15 +5,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
+from phase_fixtures import STOP, cracked_stop, mixed
 
 from wbl_mujoco.control.driver import ScenarioDriver
-from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps
+from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps, plan_steps
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.walks import (
     LANDING_STAGGER,
     SWING_LANDING_MARGIN,
     edge_foothold,
+    landing_feet,
     local_commands,
     local_waits,
     plan_walk,
@@ -89,3 +92,140 @@ def test_edge_foothold_keeps_the_sole_on_the_tread(crack) -> None:
     t = sc.treads[2]
     assert t.x_end - edge_foothold(t, PARAMS) == pytest.approx(PARAMS.foot_half_length
                                                                + PARAMS.foothold_margin)
+
+
+# ---- a walk after a swing that starts with a stop (a human right after the gap) -----------
+
+
+@pytest.fixture(scope="module")
+def stop_after_swing():
+    treads, cmds = cracked_stop(human_s=2.0)
+    walks = plan_walks(cmds, treads, GRID, PARAMS)
+    assert [(w.k0, w.k1) for w, _ in walks] == [(0, 1), (2, 5)]
+    return treads, cmds, walks[1][1]
+
+
+def _foot_contacts(plan):
+    return [c for c in plan.contact_schedule if c.limb.endswith("foot")]
+
+
+def test_a_walk_starting_with_a_stop_starts_at_rest_in_its_closed_stance(stop_after_swing):
+    treads, cmds, plan = stop_after_swing
+    landed = treads[cmds[1].to_tread]
+    st = plan.steps[0]
+    assert st.command.p is Mode.SLM and st.t_start == 0.0
+    rear, front = landing_feet(landed)
+    assert front - rear == pytest.approx(LANDING_STAGGER)
+    assert rear == pytest.approx(landed.x_start + SWING_LANDING_MARGIN)
+    r0 = plan.initial_state
+    assert r0.contacts == (True, True, False, False)
+    assert r0.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+    assert r0.com_acc == pytest.approx([0, 0, 0], abs=1e-12)
+    # the stop's stance foot (right) is the rear landing foot, the closed (left) one the front
+    assert r0.foot_pos[1] == pytest.approx(st.foothold, abs=1e-12)
+    assert r0.foot_pos[0] == pytest.approx(st.landing, abs=1e-12)
+    assert (r0.foot_pos[1][0], r0.foot_pos[0][0]) == pytest.approx((rear, front), abs=1e-12)
+    m = PARAMS.foot_half_length + PARAMS.foothold_margin
+    for f in r0.foot_pos:
+        assert landed.x_start + m - 1e-12 <= f[0] <= landed.x_end - m + 1e-12
+        assert f[2] == pytest.approx(landed.height)
+    assert abs(r0.foot_pos[0][1] - r0.foot_pos[1][1]) > 0.1
+    # the CoM at the stop's rest position, over the stance foot, at the CoM height
+    assert r0.com_pos == pytest.approx(
+        (rear + PARAMS.slm_rest_offset, st.foothold[1] + PARAMS.stop_inside,
+         landed.height + PARAMS.com_height), abs=1e-12)
+
+
+def test_the_first_stop_looks_like_the_hold_of_a_stop_inside_a_walk(stop_after_swing):
+    _, _, plan = stop_after_swing
+    treads, commands = mixed()
+    mid = plan_steps(commands, treads)
+    k = next(s.command.k for s in mid.steps if s.command.p is Mode.SLM)
+    launch = next(s for s in mid.segments if s.k == k and s.label == "launch")
+    a, b = mid.sample(launch.t0 - 1e-6), plan.initial_state
+
+    def rel(r, stance: int) -> tuple[float, ...]:
+        com, feet = r.com_pos, r.foot_pos
+        side = 1.0 if stance == 0 else -1.0
+        return (com[0] - feet[stance][0], side * (feet[stance][1] - com[1]),
+                feet[1 - stance][0] - feet[stance][0], com[2] - feet[stance][2])
+
+    ra, rb = rel(a, mid.steps[k].stance), rel(b, plan.steps[0].stance)
+    # the CoM at the same place relative to the stance foot (behind it, just inside it)
+    assert ra[:2] == pytest.approx(rb[:2], abs=1e-9)
+    assert rb[:2] == pytest.approx((PARAMS.slm_rest_offset, PARAMS.stop_inside), abs=1e-9)
+    # the other foot closed ahead by a stop's step length (that stop's: 0.11 m on its treads)
+    cell = GRID.cell(STOP)
+    assert cell.contains(0.0, ra[2]) and cell.contains(0.0, rb[2])
+    assert rb[2] == pytest.approx(LANDING_STAGGER)
+    assert rb[3] == pytest.approx(PARAMS.com_height)
+    assert a.contacts == b.contacts == (True, True, False, False)
+
+
+@pytest.mark.parametrize("wait", [None, 0.5])
+def test_the_first_stop_holds_for_its_wait_then_relaunches(wait: float | None) -> None:
+    treads, cmds = cracked_stop(human_s=2.0)
+    _, plan = plan_walk(cmds, 2, treads, GRID, PARAMS, None if wait is None else {2: wait})
+    expect = PARAMS.initial_hold_s + 2 * PARAMS.settle_s + PARAMS.close_s + PARAMS.human_margin_s \
+        + (treads[4].human_s if wait is None else wait)
+    st = plan.steps[0]
+    segs = [(s.label, s.t0, s.t1) for s in plan.segments if s.k == 0]
+    assert [lb for lb, *_ in segs] == ["stand", "hold", "launch"]
+    t_launch = segs[2][1]
+    assert t_launch == pytest.approx(expect, abs=1e-12)
+    # measured: at rest on both (unmoving) feet from t = 0 until the launch, then moving
+    r0 = plan.initial_state
+    for t in np.linspace(0.0, t_launch, 200):
+        r = plan.sample(float(t))
+        assert r.com_pos == pytest.approx(r0.com_pos, abs=1e-12)
+        assert r.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+        assert r.foot_pos == pytest.approx(r0.foot_pos, abs=1e-12)
+        assert r.contacts == (True, True, False, False) and r.k == 0 and r.mode is Mode.SLM
+    assert plan.sample(t_launch + 0.01).com_vel[0] > 0.0
+    # the relaunch ends at step 1's keyframe apex over its stance foot (the closed foot)
+    nxt = plan.steps[1]
+    v1 = GRID.value(nxt.command.q)[0]
+    c, cv, _ = plan.com(st.t_end)
+    assert (c[0], cv[0]) == pytest.approx((nxt.foothold[0], v1), abs=1e-9)
+    assert nxt.foothold == pytest.approx(st.landing)
+
+
+def test_the_first_stop_and_the_relaunch_lie_in_their_keyframe_cells(stop_after_swing):
+    treads, cmds, plan = stop_after_swing
+    feet = _foot_contacts(plan)
+    for st in plan.steps:
+        ts = np.linspace(st.t_start, st.t_end, 2000)
+        if st.command.p is Mode.SLM:
+            apex = min(abs(plan.com(float(t))[1][0]) for t in ts)
+            # the closed foot stands from t = 0: its contact starts at the plan's start
+            landing = [f for f in feet if f.t0 == 0.0 and f.position != st.foothold]
+        else:
+            xs = np.array([plan.com(float(t))[0][0] for t in ts])
+            i = int(np.searchsorted(xs, st.foothold[0]))
+            apex = plan.com(float(ts[i]))[1][0]
+            landing = [f for f in feet if abs(f.t0 - st.t_end) < 1e-9]
+        length = landing[0].position[0] - st.foothold[0]
+        assert apex == pytest.approx(st.apex_velocity, abs=2e-3)
+        assert length == pytest.approx(st.step_length, abs=1e-9)
+        assert GRID.cell(st.command.q).contains(apex, length)
+        if st.command.q.is_normal:
+            assert GRID.abstraction(apex, length) == st.command.q
+    assert plan.steps[0].command.q == STOP
+    assert (plan.steps[0].apex_velocity, plan.steps[0].step_length) == pytest.approx(
+        GRID.value(STOP), abs=0.05)
+
+
+def test_a_walk_starting_with_a_stop_keeps_the_feet_on_their_treads(stop_after_swing):
+    treads, _, plan = stop_after_swing
+    for c in _foot_contacts(plan):
+        tr = next(t for t in treads if t.x_start <= c.position[0] <= t.x_end)
+        assert not tr.crack and c.position[2] == pytest.approx(tr.height)
+        m = PARAMS.foot_half_length + (PARAMS.foothold_margin if c.t0 == 0.0 else 0.0)
+        assert tr.x_start + m - 1e-9 <= c.position[0] <= tr.x_end - m + 1e-9
+    for t in np.linspace(0.0, plan.t_end, 1500):
+        r = plan.sample(float(t))
+        for i in (0, 1):
+            x, _, z = r.foot_pos[i]
+            below = [tr.height for tr in treads if not tr.crack
+                     and tr.x_start < x + 0.11 and tr.x_end > x - 0.11]
+            assert z >= max(below, default=-1.0) - 1e-9

@@ -2,7 +2,8 @@
 
 Variables x_0..x_K [m]: x_k is the stance foothold of step k, x_K the last landing. Each foot
 stays on its tread (the sole ``foothold_margin`` inside its edges; a stop's closing foot may
-use the whole tread), and each step's length x_{k+1} - x_k lies inside the keyframe cell
+use the whole tread, except in a plan that starts in its stop: there x_1 is where the other
+foot stands at t = 0), and each step's length x_{k+1} - x_k lies inside the keyframe cell
 T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds). Among those, the program minimises
 the weighted L1 distance to the preferred values: the keyframe step length, then the tread
 centre, and a stop's ``stop_step``. A caller's preferred footholds (``prefer``) come before all
@@ -53,15 +54,20 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
     bounds: list[tuple[float, float]] = []
     c0 = treads[commands[0].from_tread]
     m = p.foot_half_length + p.foothold_margin
-    # room behind the first stance foot for the other foot at the start (>= 0.15 m)
-    bounds.append((c0.x_start + m + min(p.initial_rear_gap, 0.15), c0.x_end - m))
+    first_stop = commands[0].p is Mode.SLM
+    # room behind the first stance foot for the other foot at the start (>= 0.15 m); a plan
+    # that starts in a stop has that foot closed ahead instead (x_1)
+    room = 0.0 if first_stop else min(p.initial_rear_gap, 0.15)
+    bounds.append((c0.x_start + m + room, c0.x_end - m))
     rows, lo, hi = [], [], []
     terms: list[tuple[dict[int, float], float, float]] = [
         ({0: 1.0}, c0.x_center + p.initial_stance_offset, 1.0)]
     for c in commands:
         k = c.k
         to = treads[c.to_tread]
-        margin = 0.0 if c.p is Mode.SLM else p.foothold_margin
+        # a stop's closing foot may use the whole tread, unless the plan starts closed (the
+        # foot stands there from t = 0, landed by a swing)
+        margin = 0.0 if c.p is Mode.SLM and k > 0 else p.foothold_margin
         mm = p.foot_half_length + margin
         bounds.append((to.x_start + mm, to.x_end - mm))
         cell = grid.cell(c.q)

@@ -7,8 +7,10 @@ Newton-Raphson search :func:`~.switch.lateral_foot_placement`: from the lateral 
 sagittal switch, the CoM on the new foot turns (lateral keyframe, ydot = 0) at the middle of
 its single support, shifted by at most a quarter of it to steer the lateral switch position
 back to the walking line y = 0. The lateral switch is then simultaneous with the sagittal
-one and the sway stays bounded. Hands reach the side rail in MMCM steps and ride with the
-CoM otherwise.
+one and the sway stays bounded. A plan that starts in a stop (step 0 SLM) stands with the
+first stance foot at y = -hip_width/2, the CoM at rest ``stop_inside`` inside it and the
+other foot already closed at its lateral foothold. Hands reach the side rail in MMCM steps and
+ride with the CoM otherwise.
 """
 
 from __future__ import annotations
@@ -29,6 +31,12 @@ from wbl_mujoco.spec.vocabulary import Mode, SysAction
 def stance_foot(k: int) -> int:
     """Stance foot of step k: 1 (right) for even k, 0 (left) for odd k."""
     return 1 if k % 2 == 0 else 0
+
+
+MAX_ENTRY_FOOT = 0.25
+"""Bound [m] on |y| of the foothold of a step entered from double support (the first step, a
+relaunch); the plans of the scenarios put it at 0.21 m at most, a fast step into the final
+stop right after a launch at 0.33 m (see :func:`build_limbs`, ``entry``)."""
 
 
 def _side(foot: int) -> float:
@@ -82,17 +90,32 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
         st = sag.times[j]
         return st.t_curve, st.t_out
 
-    def chain_foot(j: int) -> float:
-        """Foothold y [m] of a step entered from double support at (0, side * v_lat): the
-        lateral CoM turns at the middle of its single support, y_f = (v/w) coth(w T / 2)."""
+    def entry(j: int) -> tuple[float, float]:
+        """(foothold y [m], lateral entry speed [m/s]) of a step j entered from double support
+        at (0, side * v): the lateral CoM turns at the middle of its single support T,
+        y_f = (v/w) coth(w T / 2). v is the switch speed v_lat unless that puts the foot beyond
+        :data:`MAX_ENTRY_FOOT` (a short single support, e.g. a step into the final stop right
+        after a launch): then v = MAX_ENTRY_FOOT w tanh(w T / 2), the foot at that bound."""
         t0, t1 = single(j)
         w = omega[j]
-        return _side(stance_foot(j)) * v_lat / (w * math.tanh(0.5 * w * (t1 - t0)))
+        wt = w * math.tanh(0.5 * w * (t1 - t0))
+        v = v_lat if v_lat / wt <= MAX_ENTRY_FOOT else MAX_ENTRY_FOOT * wt
+        return _side(stance_foot(j)) * v / wt, _side(stance_foot(j)) * v
+
+    def chain_foot(j: int) -> float:
+        return entry(j)[0]
 
     Y = [0.0] * (K + 1)
-    Y[0] = chain_foot(0)
-    yp: list[Piece] = [hermite(0.0, sag.t_launch[1], 0.0, 0.0, 0.0,
-                               _side(stance_foot(0)) * v_lat)]
+    first_stop = lay.modes[0] is Mode.SLM
+    if first_stop:
+        # the plan starts in a stop's hold: the first stance foot on its side of the walking
+        # line, the CoM at rest stop_inside inside it (the zero-length seed: y = that, ydot = 0)
+        Y[0] = _side(stance_foot(0)) * hw
+        y_rest = Y[0] - _side(stance_foot(0)) * p.stop_inside
+        yp: list[Piece] = [hermite(0.0, 0.0, y_rest, 0.0, y_rest, 0.0)]
+    else:
+        Y[0] = chain_foot(0)
+        yp = [hermite(0.0, sag.t_launch[1], 0.0, 0.0, 0.0, entry(0)[1])]
     lat_sw: list[tuple[int, float, float, float]] = []
 
     def y_state(t: float) -> tuple[float, float]:
@@ -134,8 +157,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             Y[k + 1] = chain_foot(k + 1)
             over = Y[k] - _side(s) * p.stop_inside
             yp += _stop_lateral(p, st.t_in, y0, yd0, st.rest, st.launch, over, None)
-            yp.append(hermite(st.launch, st.t_out, over, 0.0, 0.0,
-                              _side(stance_foot(k + 1)) * v_lat))
+            yp.append(hermite(st.launch, st.t_out, over, 0.0, 0.0, entry(k + 1)[1]))
     # final stop on the last foothold, the other foot closes beside it
     sK = stance_foot(K)
     y0, yd0 = y_state(sag.times[-1].t_out)
@@ -146,7 +168,9 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
 
     # ---- feet ---------------------------------------------------------------------
     P = [(lay.X[j], Y[j], Zt[j]) for j in range(K + 1)]
-    pos = {1: P[0], 0: (feet0[0], hw, Zt[0])}
+    # at t = 0 the other (left) foot stands behind the first stance foot, or, in a plan that
+    # starts in a stop, where the stop closed it (x_1: its landing, already there)
+    pos = {1: P[0], 0: P[1] if first_stop else (feet0[0], hw, Zt[0])}
     since = {0: 0.0, 1: 0.0}
     fpieces: dict[int, list[tuple]] = {0: [], 1: []}
     contacts: list[ContactInterval] = []
@@ -170,6 +194,8 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
     for k in range(K):
         st, s = sag.times[k], stance_foot(k)
         o = 1 - s
+        if lay.modes[k] is Mode.SLM and k == 0:
+            continue  # a first stop: its free foot is closed from t = 0
         if lay.modes[k] is Mode.SLM:
             lift = st.rest + p.settle_s
             swing(o, lift, lift + p.close_s, P[k + 1])

@@ -13,6 +13,13 @@ of such a plan: a sequence with swings is planned as the walks between them
    by a fixed-point iteration (a few passes). MMCM steps replace the line by a constant
    vertical acceleration a_z in time, C1 with the lines before and after.
 3. Lateral y(t), feet, hands and the contact schedule (:mod:`.limbs`).
+
+A plan starts at rest in double support. Before a first PIPM or MMCM step the first stance
+foot (right) stands at x_0 and the other ``initial_rear_gap`` behind it; the CoM launches to
+step 0's keyframe apex. A first SLM step (a stop right after a swing, :mod:`.walks`) starts
+in that stop's hold: the stance foot at x_0, the other foot closed at x_1, the CoM at rest at
+x_0 + ``slm_rest_offset`` over the stance foot; it stands ``initial_hold_s`` plus the stop's
+hold, then relaunches to step 1 as after a stop inside a walk.
 """
 
 from __future__ import annotations
@@ -85,8 +92,13 @@ def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyf
                 nxt = treads[c.to_tread + 1] if c.to_tread + 1 < len(treads) else None
                 wait = (nxt.human_s or 0.0) if nxt is not None else 0.0
             hold[c.k] = 2 * p.settle_s + p.close_s + wait + p.human_margin_s
-    rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
-    x_rest0 = x0 - p.launch_fraction * (x0 - rear)
+    if commands[0].p is Mode.SLM:
+        # the plan starts in the stop's hold: the other foot closed at x_1, the CoM at rest at
+        # the stop's rest position
+        rear, x_rest0 = X[1], x0 + p.slm_rest_offset
+    else:
+        rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
+        x_rest0 = x0 - p.launch_fraction * (x0 - rear)
     lay = Layout([c.p for c in commands], X, v, hold, x_rest0,
                  *map(float, grid.value(grid.nominal)))
     return lay, Zt, (rear, x0)

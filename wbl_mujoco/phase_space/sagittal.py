@@ -3,8 +3,10 @@
 For footholds x_k [m] and keyframe values (v_k [m/s], l_k [m]) the CoM x(t) is built forward
 in time from rest: a launch (SLM law) to the apex of step 0, then per step the mode's phase
 curve until it meets the next step's entry curve (a PIPM hyperbola at its keyframe apex, or the
-stop branch of an SLM), and a final stop. The steps are walking steps (PIPM, MMCM, SLM): a
-swing (PM) is planned around, between walks (:mod:`.walks`).
+stop branch of an SLM), and a final stop. A plan whose step 0 is an SLM starts in its hold
+instead (at rest at its rest position: a stand of ``initial_hold_s``, the hold, the relaunch
+to step 1). The steps are walking steps (PIPM, MMCM, SLM): a swing (PM) is planned around,
+between walks (:mod:`.walks`).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import dataclass
 
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.mmcm import MMCM
-from wbl_mujoco.phase_space.mode import LocomotionMode, Piece
+from wbl_mujoco.phase_space.mode import POLY, LocomotionMode, Piece
 from wbl_mujoco.phase_space.pipm import PIPM
 from wbl_mujoco.phase_space.plan import Segment
 from wbl_mujoco.phase_space.slm import SLM
@@ -49,7 +51,7 @@ class Sagittal:
     segments: list[Segment]
     times: list[StepTimes]
     knots: list[tuple[float, bool]]  # (x [m], blend allowed)
-    t_launch: tuple[float, float]  # launch start/end [s]
+    t_launch: tuple[float, float]  # launch start/end [s] (a first SLM step: its relaunch)
     t_final_rest: float
     t_end: float
     x_final_rest: float
@@ -91,7 +93,8 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         if lay.modes[j] is Mode.SLM:
             m = SLM()
             rest = lay.X[j] + p.slm_rest_offset
-            m.set_parameters(rest, _stop_decel(lay, j, rest, p), lay.hold_s[j],
+            decel = _stop_decel(lay, j, rest, p) if j > 0 else p.stop_decel
+            m.set_parameters(rest, decel, lay.hold_s[j],
                              (lay.X[j + 1], _entry_velocity(lay, j + 1)))
             return m, rest
         return _hyperbola(lay, j, omega[j]), lay.X[j]
@@ -109,18 +112,25 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         for i, q in enumerate(ps):
             segments.append(Segment(k, q.t0, q.t1, model, labels[i] if labels else str(model)))
 
-    # launch from rest to the apex of step 0
-    launch = SLM()
-    if lay.modes[0] not in (Mode.PIPM, Mode.MMCM):
+    if lay.modes[0] not in (Mode.PIPM, Mode.MMCM, Mode.SLM):
         raise PlanError(f"step 0: cannot start with mode {lay.modes[0]}")
-    launch.set_parameters(lay.x_rest0, p.stop_decel, p.initial_hold_s,
-                          (lay.X[0], _entry_velocity(lay, 0)))
-    launch.set_initial_state(lay.x_rest0, 0.0)
-    add(0, launch, 0.0, launch.total_s, Mode.SLM, ["stand", "launch"])
-    t = launch.total_s
+    if lay.modes[0] is Mode.SLM:
+        # start in the stop's hold: stand at its rest position for initial_hold_s, then the
+        # SLM (entered at rest: no stop stage) holds and relaunches to step 1
+        pieces.append(Piece(0.0, p.initial_hold_s, POLY, lay.x_rest0, 0.0, 0.0, 0.0))
+        segments.append(Segment(0, 0.0, p.initial_hold_s, Mode.SLM, "stand"))
+        t = p.initial_hold_s
+        state = (lay.x_rest0, 0.0)
+    else:  # launch from rest to the apex of step 0
+        launch = SLM()
+        launch.set_parameters(lay.x_rest0, p.stop_decel, p.initial_hold_s,
+                              (lay.X[0], _entry_velocity(lay, 0)))
+        launch.set_initial_state(lay.x_rest0, 0.0)
+        add(0, launch, 0.0, launch.total_s, Mode.SLM, ["stand", "launch"])
+        t = launch.total_s
+        state = (lay.X[0], _entry_velocity(lay, 0))
+        knots.append((lay.X[0], True))
     t_launch = (p.initial_hold_s, t)
-    state = (lay.X[0], _entry_velocity(lay, 0))
-    knots.append((lay.X[0], True))
     for k in range(K):
         st = times[k]
         st.t_in = 0.0 if k == 0 else t
@@ -146,6 +156,8 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
                 [lb for lb, d in (("stop", d_stop), ("hold", d_hold), ("launch", d_launch))
                  if d > 0.0])
             st.rest, st.launch = t + d_stop, t + d_stop + d_hold
+            if k == 0:  # a first stop: at rest from t = 0, launched at the end of its hold
+                st.rest, t_launch = 0.0, (st.launch, t + m.total_s)
             knots += [(rest, True), (lay.X[k + 1], True)]
             dur = m.total_s
             s_out = m.state(dur)

@@ -8,7 +8,9 @@ reaches about 1.1 m/s under the handle (``SWING_VALUE``), too slow to carry the 
 handle into a walking step. So a sequence is planned as *walks*: the steps up to a PM step are
 one walk whose final stop puts the feet at the gap's edge (:func:`edge_foothold`); the swing
 takes the robot from there to rest on the far tread, on the feet where the next walk starts
-(:data:`SWING_LANDING_MARGIN`, :data:`LANDING_STAGGER`); and so on. Step indices stay global
+(:func:`landing_feet`; the plan's ``initial_state``); and so on. A walk after a swing that
+starts with a stop (a human on the tread ahead) starts in that stop's hold: at rest over its
+stance foot (the rear one), the other foot closed ahead of it. Step indices stay global
 (the discrete trace); each walk is planned with its commands renumbered from 0.
 """
 
@@ -76,13 +78,24 @@ def edge_foothold(tread: Tread, p: PlannerParams) -> float:
     return tread.x_end - (p.foot_half_length + p.foothold_margin)
 
 
+def landing_feet(tread: Tread) -> tuple[float, float]:
+    """Sole-centre x [m] of the (rear, front) foot where a swing lands on ``tread``: the rear
+    :data:`SWING_LANDING_MARGIN` beyond its near edge, the front :data:`LANDING_STAGGER`
+    ahead of it. The front foot is the next walk's first stance foot (the rear one behind it),
+    or, when that walk starts with a stop (SLM), the stop's closed foot (the rear one its
+    stance foot)."""
+    rear = tread.x_start + SWING_LANDING_MARGIN
+    return rear, rear + LANDING_STAGGER
+
+
 def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
               grid: KeyframeGrid, params: PlannerParams,
               waits: Mapping[int, float] | None = None,
               pinned: Mapping[int, float] | None = None) -> tuple[WalkSpan, Plan]:
     """Plan the walk that starts at global step ``k0`` (module docstring): up to the next PM
     step, ending with the feet at the gap's edge; after a swing (``k0`` > 0 following a PM
-    step), from the landing stance. ``waits`` (global step -> SLM wait [s]) and ``pinned``
+    step), from the landing stance (:func:`landing_feet`; a walk that starts with a stop starts
+    in its hold, at rest on those feet). ``waits`` (global step -> SLM wait [s]) and ``pinned``
     (the walk's own index -> foothold x [m]) as in :func:`plan_steps`."""
     span = span_at(commands, k0)
     if span.k1 == k0:
@@ -96,8 +109,15 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
     p = params
     if k0 > 0 and commands[k0 - 1].p is Mode.PM:
         start = treads[cmds[0].from_tread]
-        pins.setdefault(0, start.x_start + SWING_LANDING_MARGIN + LANDING_STAGGER)
-        p = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
+        rear, front = landing_feet(start)
+        if cmds[0].p is Mode.SLM:
+            # a stop right after the swing: the landing stance is the stop's closed stance
+            # (its stance foot the rear one, the closed foot the front one)
+            pins.setdefault(0, rear)
+            pins.setdefault(1, front)
+        else:
+            pins.setdefault(0, front)
+            p = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
     prefer = {len(cmds): edge_foothold(treads[cmds[-1].to_tread], p)} if span.swing_after \
         else {}
     plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer)
