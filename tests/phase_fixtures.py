@@ -71,3 +71,16 @@ def cracked_stop(human_s: float = 2.0) -> tuple[list[Tread], list[StepCommand]]:
     steps = [(E.MU, Keyframe(1, 1), 0, 1), (E.SC, SWING, 1, 3), (E.HA, STOP, 3, 3),
              (E.MU, Keyframe(1, 1), 3, 4), (E.MU, Keyframe(1, 1), 4, 5)]
     return treads, [cmd(k, *s) for k, s in enumerate(steps)]
+
+
+def stop_before_swing(human_s: float = 2.0) -> tuple[list[Tread], list[StepCommand]]:
+    """Flat treads with a gap (tread 3) and a human beyond it (on tread 4, for ``human_s``):
+    two steps to tread 2, the stop there (step 2), the swing over the gap (step 3) onto the
+    human's tread, two steps on. The walk before the swing ends with the stop."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, False, None),
+                          (0.05, 0.6, False, None), (0.0, 0.6, True, None),
+                          (0.0, 0.6, False, human_s), (0.0, 0.6, False, None),
+                          (0.0, 0.6, False, None)])
+    steps = [(E.MU, Keyframe(1, 1), 0, 1), (E.MU, Keyframe(1, 1), 1, 2), (E.HA, STOP, 2, 2),
+             (E.SC, SWING, 2, 4), (E.MU, Keyframe(1, 1), 4, 5), (E.MU, Keyframe(1, 1), 5, 6)]
+    return treads, [cmd(k, *s) for k, s in enumerate(steps)]

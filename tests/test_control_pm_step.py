@@ -32,3 +32,32 @@ def test_pm_step_without_the_grasp_falls() -> None:
     first = result.violations[0]
     assert first.step == k_pm, result.summary()
     assert len(result.steps) == k_pm + 1
+
+
+END_SWING = """name = "end_swing"
+description = "two steps, then a swing onto the last tread"
+[[tread]]
+[[tread]]
+rise = 0.0
+[[tread]]
+rise = 0.0
+[[tread]]
+crack = true
+[[tread]]
+rise = 0.0
+"""
+
+
+def test_a_run_may_end_with_a_swing(tmp_path) -> None:
+    """The last move is a swing onto the map's last tread: the executive keeps it (nothing
+    comes after it to wait for), the robot lands side by side there and stands (goal)."""
+    import json
+
+    from wbl_mujoco.cli import main
+
+    path = tmp_path / "end_swing.toml"
+    path.write_text(END_SWING)
+    report = tmp_path / "r.json"
+    assert main(["run", str(path), "--quiet", "--json", str(report)]) == 0
+    steps = json.loads(report.read_text())["steps"]
+    assert [(s["e"], s["p"]) for s in steps][-1] == ("sc", "PM")

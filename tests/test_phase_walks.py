@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from phase_fixtures import STOP, cracked_stop, mixed
+from phase_fixtures import STOP, cracked_stop, mixed, stop_before_swing
 
 from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps, plan_steps
@@ -16,6 +16,7 @@ from wbl_mujoco.phase_space.walks import (
     LANDING_STAGGER,
     SWING_LANDING_MARGIN,
     edge_foothold,
+    final_landing,
     landing_feet,
     local_commands,
     local_waits,
@@ -78,13 +79,26 @@ def test_the_driver_plans_the_first_walk(crack) -> None:
     assert [s.foothold for s in driver.plan.steps] == [s.foothold for s in plan.steps]
 
 
-def test_a_swing_without_a_step_before_or_after_it_is_a_plan_error(crack) -> None:
+def test_a_swing_without_a_step_before_it_is_a_plan_error(crack) -> None:
     sc, cmds = crack
     k_pm = next(c.k for c in cmds if c.p is Mode.PM)
     with pytest.raises(PlanError, match="walking step before it"):
         plan_walk(cmds, k_pm, sc.treads, GRID, PARAMS)
-    with pytest.raises(PlanError, match="needs the step after it"):
-        plan_walk(cmds[:k_pm + 1], 0, sc.treads, GRID, PARAMS)
+
+
+def test_a_sequence_may_end_with_a_swing(crack) -> None:
+    """The swing is the last move (onto the map's last tread): only the walk before it is
+    planned, ending at the gap's edge; the swing lands side by side on the last tread."""
+    sc, cmds = crack
+    k_pm = next(c.k for c in cmds if c.p is Mode.PM)
+    walks = plan_walks(cmds[:k_pm + 1], sc.treads, GRID, PARAMS)
+    assert [(s.k0, s.k1, s.swing_after) for s, _ in walks] == [(0, k_pm, True)]
+    after = sc.treads[cmds[k_pm].to_tread]
+    left, right = final_landing(after)
+    assert left[0] == right[0] and left[1] > PARAMS.hip_width / 2 and right[1] == -left[1]
+    for foot in (left, right):
+        assert after.x_start + PARAMS.foot_half_length < foot[0] < after.x_end
+        assert foot[2] == after.height
 
 
 def test_edge_foothold_keeps_the_sole_on_the_tread(crack) -> None:
@@ -229,3 +243,144 @@ def test_a_walk_starting_with_a_stop_keeps_the_feet_on_their_treads(stop_after_s
             below = [tr.height for tr in treads if not tr.crack
                      and tr.x_start < x + 0.11 and tr.x_end > x - 0.11]
             assert z >= max(below, default=-1.0) - 1e-9
+
+
+# ---- a walk before a swing that ends with a stop (a human beyond the gap) ------------------
+
+
+@pytest.fixture(scope="module")
+def stop_then_swing():
+    treads, cmds = stop_before_swing(human_s=2.0)
+    walks = plan_walks(cmds, treads, GRID, PARAMS)
+    assert [(w.k0, w.k1, w.swing_after) for w, _ in walks] == [(0, 3, True), (4, 6, False)]
+    return treads, cmds, walks
+
+
+@pytest.mark.parametrize("wait", [None, 0.5])
+def test_a_walk_ending_in_a_stop_stops_holds_for_its_wait_and_ends_there(wait) -> None:
+    """The stop is planned as inside a walk up to the end of its hold (the human beyond the
+    gap: its tread's human_s, or the caller's wait), then the plan stands end_hold_s at rest."""
+    treads, cmds = stop_before_swing(human_s=2.0)
+    _, plan = plan_walk(cmds, 0, treads, GRID, PARAMS, None if wait is None else {2: wait})
+    st = plan.steps[-1]
+    assert st.command.p is Mode.SLM and st.command.k == 2 and len(plan.steps) == 3
+    segs = [(s.label, s.t0, s.t1) for s in plan.segments if s.k >= 2]
+    assert [(lb, k) for (lb, *_), k in zip(segs, [2, 2, 3], strict=True)] == [
+        ("stop", 2), ("hold", 2), ("hold", 3)]
+    (_, t_in, t_rest), (_, _, t_hold_end), (_, t_fin, t_end) = segs
+    human = treads[4].human_s if wait is None else wait
+    assert t_hold_end - t_rest == pytest.approx(
+        2 * PARAMS.settle_s + PARAMS.close_s + human + PARAMS.human_margin_s, abs=1e-12)
+    assert st.t_end == pytest.approx(t_hold_end, abs=1e-12) and t_fin == st.t_end
+    assert t_end - t_fin == pytest.approx(PARAMS.end_hold_s) and plan.t_end == t_end
+    # measured: arrives moving, at rest from t_rest to the end of the plan, never backwards
+    ts = np.linspace(t_in, plan.t_end, 3000)
+    xd = np.array([plan.com(float(t))[1][0] for t in ts])
+    assert xd[0] > 0.3 and np.all(xd >= -1e-12)
+    assert np.all(np.abs(xd[ts >= t_rest]) < 1e-12)
+    at_rest = ts[np.abs(xd) < 1e-12]
+    assert at_rest[-1] - at_rest[0] >= human + PARAMS.human_margin_s
+    # the stop's keyframe measured on the plan: apex 0 at rest, the closed foot's step length
+    feet = _foot_contacts(plan)
+    closed = [c for c in feet if c.t0 > t_rest and c.t1 == plan.t_end]
+    assert len(closed) == 1
+    apex = min(abs(v) for v in xd)
+    length = closed[0].position[0] - st.foothold[0]
+    assert length == pytest.approx(st.step_length, abs=1e-12)
+    assert GRID.cell(STOP).contains(apex, length) and st.command.q == STOP
+    # it closes while at rest, settle_s after coming to rest
+    assert closed[0].t0 == pytest.approx(t_rest + PARAMS.settle_s + PARAMS.close_s)
+
+
+def test_a_walk_ending_in_a_stop_ends_at_rest_with_the_front_foot_at_the_edge(
+        stop_then_swing) -> None:
+    treads, cmds, walks = stop_then_swing
+    (_, plan0), (_, plan1) = walks
+    st = plan0.steps[-1]
+    tread = treads[st.command.to_tread]
+    edge = edge_foothold(tread, PARAMS)
+    end = plan0.sample(plan0.t_end)
+    front = int(np.argmax(end.foot_pos[:, 0]))
+    assert front == 1 - st.stance
+    assert end.foot_pos[front] == pytest.approx(st.landing, abs=1e-12)
+    assert end.foot_pos[front][0] == pytest.approx(edge, abs=1e-9)
+    assert end.foot_pos[st.stance] == pytest.approx(st.foothold, abs=1e-12)
+    assert end.foot_pos[front][0] - end.foot_pos[st.stance][0] == pytest.approx(st.step_length)
+    m = PARAMS.foot_half_length + PARAMS.foothold_margin
+    for f in end.foot_pos:
+        assert tread.x_start + m - 1e-9 <= f[0] <= tread.x_end - m + 1e-9
+        assert f[2] == pytest.approx(tread.height)
+    assert abs(end.foot_pos[0][1] - end.foot_pos[1][1]) == pytest.approx(PARAMS.hip_width)
+    assert end.contacts == (True, True, False, False) and end.k == len(plan0.steps)
+    # at rest: at the stop's rest position behind the stance foot, laterally between the feet
+    assert end.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+    assert end.com_acc == pytest.approx([0, 0, 0], abs=1e-9)
+    assert end.com_pos[0] == pytest.approx(st.foothold[0] + PARAMS.slm_rest_offset, abs=1e-12)
+    assert end.com_pos[1] == pytest.approx(end.foot_pos[:, 1].mean(), abs=1e-12)
+    # no second closing swing: after the stop's closing touchdown no foot moves
+    t_close = max(c.t0 for c in _foot_contacts(plan0))
+    assert t_close < st.t_end
+    for t in np.linspace(t_close, plan0.t_end, 200):
+        r = plan0.sample(float(t))
+        assert r.foot_pos == pytest.approx(end.foot_pos, abs=1e-12)
+        assert r.contacts == (True, True, False, False)
+    # continuous everywhere, the feet never below a tread
+    ts = {s.t0 for s in plan0.segments} | {q.t0 for q in plan0.y_pieces}
+    for t in sorted(t for t in ts if 1e-6 < t < plan0.t_end - 1e-6):
+        a, b = plan0.sample(t - 1e-9), plan0.sample(t + 1e-9)
+        assert np.max(np.abs(a.com_pos - b.com_pos)) < 1e-6, t
+        assert np.max(np.abs(a.com_vel - b.com_vel)) < 1e-5, t
+        assert np.max(np.abs(a.foot_pos - b.foot_pos)) < 1e-6, t
+    for s in plan0.steps:
+        assert GRID.cell(s.command.q).contains(s.apex_velocity, s.step_length)
+    # the walk after the swing plans from the landing stance on the human's tread
+    landed = treads[cmds[3].to_tread]
+    rear, front_x = landing_feet(landed)
+    feet_x = sorted(f[0] for f in plan1.initial_state.foot_pos)
+    assert feet_x == pytest.approx([rear, front_x], abs=1e-9)
+    assert plan1.steps[0].foothold[0] == pytest.approx(front_x)
+
+
+def test_plan_steps_rejects_a_final_stop_unless_a_swing_follows(stop_then_swing) -> None:
+    treads, cmds, walks = stop_then_swing
+    span = walks[0][0]
+    local = local_commands(cmds, span)
+    with pytest.raises(PlanError, match="the last step 2 is a SLM step: a stop needs the step "
+                                        "after it"):
+        plan_steps(local, treads, GRID, PARAMS)
+    with pytest.raises(PlanError, match="end_in_stop: the last step 1 is a PIPM step"):
+        plan_steps(local[:2], treads, GRID, PARAMS, end_in_stop=True)
+    # what plan_walk passes: the same plan as its own
+    plan = plan_steps(local, treads, GRID, PARAMS, None, None,
+                      {3: edge_foothold(treads[2], PARAMS)}, end_in_stop=True)
+    assert plan.t_end == walks[0][1].t_end
+    assert [s.landing for s in plan.steps] == [s.landing for s in walks[0][1].steps]
+
+
+RANDOM_50 = SCENARIOS / "random_50.toml"
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_random_50_seeds_plan_as_walks(seed: int) -> None:
+    """Every walk of 20 draws of random_50 plans (6 of them have a stop right before a swing;
+    seed 18's sequence ends with a swing onto the last tread),
+    inside its cells with its feet on the treads; a walk ending in a stop ends at the edge."""
+    sc = load_scenario(RANDOM_50, levels=GRID.n, seed=seed)
+    cmds = commands_from_steps(intended_steps(sc, GRID))
+    walks = plan_walks(cmds, sc.treads, GRID, PARAMS)
+    assert sum(len(p.steps) for _, p in walks) + sum(w.swing_after for w, _ in walks) == len(
+        cmds)
+    for span, p in walks:
+        for st in p.steps:
+            assert GRID.cell(st.command.q).contains(st.apex_velocity, st.step_length)
+        for c in _foot_contacts(p):
+            tr = next(t for t in sc.treads if t.x_start <= c.position[0] <= t.x_end)
+            assert not tr.crack and c.position[2] == pytest.approx(tr.height)
+        if span.swing_after:
+            end = p.sample(p.t_end)
+            assert end.com_vel == pytest.approx([0, 0, 0], abs=1e-12)
+            if p.steps[-1].command.p is Mode.SLM:  # (other walks may end short of the edge)
+                edge = edge_foothold(sc.treads[cmds[span.k1].from_tread], PARAMS)
+                assert max(end.foot_pos[:, 0]) == pytest.approx(edge, abs=1e-9)
+    ends_in_stop = [w.k1 for w, p in walks if w.swing_after and p.steps[-1].command.p is Mode.SLM]
+    assert bool(ends_in_stop) == (seed in (0, 4, 6, 8, 13, 18))

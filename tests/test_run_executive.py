@@ -83,6 +83,27 @@ def test_executive_start_predicts_the_automatons_answers() -> None:
     assert ex.decisions == []
 
 
+def test_a_swing_onto_the_last_tread_is_kept_and_one_beyond_the_horizon_waits() -> None:
+    """A swing at the end of what the sensor sees waits for the move after it, unless it
+    lands on the map's last tread (then nothing comes after it: the robot lands and stands)."""
+    from wbl_mujoco.world.parse import parse_scenario
+
+    text = 'name = "end_swing"\n' + "[[tread]]\n" + "[[tread]]\nrise = 0.0\n" * 2 + (
+        "[[tread]]\ncrack = true\n[[tread]]\nrise = 0.0\n")
+    sc = parse_scenario(text)
+    scene = build_scene(sc)
+    ex = Executive(scene, AutomatonDecider(make_strategy(None, SPEC)), GRID, PlannerParams())
+    cmds = ex.start(_data(scene, humans_standing=False))
+    assert cmds[-1].p is Mode.PM and cmds[-1].to_tread == len(sc.treads) - 1
+    # the last move the sensor sees is a swing, and the map goes on after it
+    far = parse_scenario('name = "far_swing"\n' + "[[tread]]\n" + "[[tread]]\nrise = 0.0\n"
+                         * 7 + "[[tread]]\ncrack = true\n" + "[[tread]]\nrise = 0.0\n" * 3)
+    scene = build_scene(far)
+    ex = Executive(scene, AutomatonDecider(make_strategy(None, SPEC)), GRID, PlannerParams())
+    cmds = ex.start(_data(scene, humans_standing=False))
+    assert len(cmds) == 7 and all(c.p is Mode.PIPM for c in cmds)
+
+
 def test_executive_opens_the_wait_of_a_predicted_stop() -> None:
     sc = load_scenario(ROOT / "scenarios" / "human_appears.toml")
     scene = build_scene(sc)

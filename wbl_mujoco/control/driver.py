@@ -2,7 +2,10 @@ r"""The scenario driver: plan a list of step commands and walk it in MuJoCo phys
 
 One run of :class:`ScenarioDriver`:
 
-1. plan the commands (:func:`wbl_mujoco.phase_space.plan_steps`);
+1. plan the commands as walks between swings (:func:`wbl_mujoco.phase_space.walks.plan_walk`:
+   the walk up to a PM step ends at rest at the gap's edge; the PM step runs the swing's mode
+   controller, :class:`~wbl_mujoco.control.pm_swing.PendulumSwing`, which lands on the next
+   walk's first footholds; that walk starts on a fresh plan clock);
 2. set the initial state, the only write of ``qpos`` (before the run): the configuration that
    :meth:`ReferenceIK.solve_static` finds for the plan's first instant (CoM and both soles
    flat on the start tread), at rest;
@@ -26,7 +29,11 @@ One run of :class:`ScenarioDriver`:
      step (where the plan's own contact flags realise s_k: not the launch's double support of
      step 0), outside windows of ``switch_window`` [s] (plan time) around each planned contact
      switch;
-   - mode: the mode p of the plan samples the controller ran.
+   - mode: the mode p of the plan samples the controller ran;
+   - a PM step (from the start of the walk's final stop at the gap's edge to the swing's
+     rest on the far tread): the apex is the CoM's ẋ under the handle, the step length the
+     CoM's travel with no foot down, the contact set is judged while the robot hangs, and the
+     mode is PM throughout.
 
 The robot moves only by actuator torques and contact forces: after the initial state the
 driver writes ``data.ctrl`` (through the controller) and the humans' mocap poses, nothing else.
@@ -82,7 +89,7 @@ from wbl_mujoco.phase_space import (
     StepCommand,
 )
 from wbl_mujoco.phase_space.errors import PlanError
-from wbl_mujoco.phase_space.walks import WalkSpan, local_commands, plan_walk
+from wbl_mujoco.phase_space.walks import WalkSpan, final_landing, local_commands, plan_walk
 from wbl_mujoco.robot.model import FOOT_BODIES, HAND_BODIES, JOINT_NAMES, NV, SIDES
 from wbl_mujoco.run.trace import DiscreteStep
 from wbl_mujoco.spec.vocabulary import Mode
@@ -405,7 +412,6 @@ class _StepTracker:
         self.landing_foot = landing_foot
         self.swing = swing  # a PM step: its keyframe comes from the swing's measurement
         self.apex: float | None = None
-        self.length: float | None = None
         self.mismatch = 0.0
         self.seen: frozenset[str] = frozenset()
         self.modes: set[Mode] = set()
@@ -515,7 +521,7 @@ class ScenarioDriver:
         return self.walk.k0 + k_local
 
     def _plan_walk(self, k0: int, pinned: Mapping[int, float] | None = None
-                      ) -> tuple[WalkSpan, Plan]:
+                   ) -> tuple[WalkSpan, Plan]:
         """The walk from step ``k0`` (:func:`~wbl_mujoco.phase_space.walks.plan_walk`)."""
         return plan_walk(self.commands, k0, self.plan_treads, self.grid, self.params,
                          self.waits, pinned)
@@ -725,6 +731,9 @@ class ScenarioDriver:
                 if tracker is not None:
                     records.append(self._close(tracker, d, relation, violations))
                 tracker = None
+                if self._next is None:  # the last step was a swing: the robot stands
+                    self._k_now = len(self.commands)
+                    break
                 self._end_swing(d)
         wall = time.perf_counter() - t_wall
         if tracker is not None:  # a step cut short by a fall is judged as far as it went
@@ -768,13 +777,19 @@ class ScenarioDriver:
         handle = next((h for h in self.scene.handles if h.tread == gap.index), None)
         if handle is None or self._grasp is None:
             raise PlanError(f"step {k}: no ceiling handle over tread {gap.index} to swing on")
-        self._next = nxt = self._plan_walk(k + 1)
-        init = nxt[1].initial_state
+        if k + 1 < len(self.commands):  # land where the next walk starts, at rest there
+            self._next = nxt = self._plan_walk(k + 1)
+            init = nxt[1].initial_state
+            landing = np.array(init.foot_pos, dtype=np.float64)
+            com_rest: np.ndarray | None = np.array(init.com_pos, dtype=np.float64)
+        else:  # a swing onto the last tread: land and stand
+            self._next = None
+            landing = np.array(final_landing(after), dtype=np.float64)
+            com_rest = None
         targets = SwingTargets(
             pivot=np.asarray(handle.pos, dtype=np.float64), handle=gap.index,
-            landing=np.array(init.foot_pos, dtype=np.float64),
-            com_rest=np.array(init.com_pos, dtype=np.float64),
-            gap=(gap.x_start, gap.x_end), floor=max(before.height, after.height))
+            landing=landing, com_rest=com_rest, gap=(gap.x_start, gap.x_end),
+            floor=max(before.height, after.height))
         self._arm_free = None  # the walking arm weights come back at the release
         self._released = self._arm_homed = False
         self.swing = PendulumSwing(ctl, self._grasp if self.grasp_enabled else None,

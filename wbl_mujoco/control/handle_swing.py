@@ -34,13 +34,13 @@ from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader
 from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor
+from wbl_mujoco.phase_space.walks import FINAL_LANDING_HALF_WIDTH, FINAL_LANDING_MARGIN
 from wbl_mujoco.robot.model import NV, SIDES
 from wbl_mujoco.world.scenario import Scenario
 from wbl_mujoco.world.scene import ROBOT_PREFIX, build_scene
 
 __all__ = ["HandleSwing", "Pendulum", "SwingResult", "SwingTimes", "SWING_GAINS"]
 
-LANDING_HALF_WIDTH = 0.15  # [m] landing soles at y = +-this (wider than the 0.09 stance)
 
 
 @dataclass
@@ -141,7 +141,7 @@ class HandleSwing:
     """
 
     def __init__(self, scenario: Scenario, hand: int | str = "right",
-                 stance_margin: float = 0.13, landing_margin: float = 0.25,
+                 stance_margin: float = 0.13, landing_margin: float = FINAL_LANDING_MARGIN,
                  start_offset: Sequence[float] = (-0.05, 0.0, -0.06),
                  tuck: float = 0.35, times: SwingTimes | None = None,
                  landed_gains: ControllerGains | None = WALK_GAINS) -> None:
@@ -166,7 +166,7 @@ class HandleSwing:
         x0 = self.before.x_end - stance_margin
         x1 = self.after.x_start + landing_margin
         self.stance0 = np.array([[x0, 0.09, self.before.height], [x0, -0.09, self.before.height]])
-        w = LANDING_HALF_WIDTH
+        w = FINAL_LANDING_HALF_WIDTH
         self.stance1 = np.array([[x1, w, self.after.height], [x1, -w, self.after.height]])
         self.start_offset = np.asarray(start_offset, dtype=np.float64)
         self.standing_height = self._standing_height()

@@ -13,6 +13,8 @@ from wbl_mujoco.spec.vocabulary import Mode
 
 MODE_COLORS = {Mode.PIPM: "tab:blue", Mode.PM: "tab:red", Mode.SLM: "tab:green",
                Mode.MMCM: "tab:purple"}
+PLANNED_MODES = (Mode.PIPM, Mode.SLM, Mode.MMCM)
+"""The modes a plan has (a walk; PM swings run between walks, :mod:`.walks`)."""
 PIVOT_NAME = {Mode.PIPM: "x - x_foot", Mode.PM: "x - x_handle", Mode.SLM: "x - x_rest",
               Mode.MMCM: "x - x_foot"}
 
@@ -24,7 +26,7 @@ def _curve(piece, n: int = 80) -> tuple[np.ndarray, np.ndarray]:
 
 
 def plot_phase_portraits(plan: Plan, path: str | Path, title: str = "") -> None:
-    """Four per-mode phase portraits (x relative to the mode's pivot vs xdot) above the whole
+    """Per-mode phase portraits (x relative to the mode's pivot vs xdot) above the whole
     sagittal phase portrait coloured by mode, switches marked; saved as a PNG."""
     import matplotlib
 
@@ -32,8 +34,9 @@ def plot_phase_portraits(plan: Plan, path: str | Path, title: str = "") -> None:
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=(13, 8.5), dpi=110)
-    grid = fig.add_gridspec(2, 4, height_ratios=(1.0, 1.25), hspace=0.32, wspace=0.28)
-    tops = {m: fig.add_subplot(grid[0, i]) for i, m in enumerate(MODE_COLORS)}
+    grid = fig.add_gridspec(2, len(PLANNED_MODES), height_ratios=(1.0, 1.25), hspace=0.32,
+                            wspace=0.28)
+    tops = {m: fig.add_subplot(grid[0, i]) for i, m in enumerate(PLANNED_MODES)}
     whole = fig.add_subplot(grid[1, :])
     pieces, segs = plan.x_pieces, plan.segments
     for i, (q, seg) in enumerate(zip(pieces, segs, strict=True)):
@@ -67,7 +70,8 @@ def plot_phase_portraits(plan: Plan, path: str | Path, title: str = "") -> None:
     whole.set_xlabel("CoM x [m]")
     whole.set_ylabel("CoM xdot [m/s]")
     whole.grid(alpha=0.3)
-    handles = [plt.Line2D([], [], color=c, lw=2, label=str(m)) for m, c in MODE_COLORS.items()]
+    handles = [plt.Line2D([], [], color=MODE_COLORS[m], lw=2, label=str(m))
+               for m in PLANNED_MODES]
     handles += [plt.Line2D([], [], color="k", marker=".", ls="", label="contact switch"),
                 plt.Line2D([], [], color="0.3", marker="x", ls="", label="apex over foot")]
     whole.legend(handles=handles, loc="upper left", ncol=6, fontsize=8)
@@ -99,8 +103,8 @@ def plot_contact_schedule(plan: Plan, path: str | Path, title: str = "") -> None
     ax.set_ylim(-0.6, len(LIMBS) - 0.1)
     ax.set_title("Contact schedule (shading: step mode, numbers: step k)"
                  + (f" ({title})" if title else ""))
-    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.3, label=str(m))
-               for m, c in MODE_COLORS.items()]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=MODE_COLORS[m], alpha=0.3, label=str(m))
+               for m in PLANNED_MODES]
     modes = handles
     ts = np.linspace(0.0, plan.t_end, 2000)
     refs = [plan.sample(t) for t in ts]

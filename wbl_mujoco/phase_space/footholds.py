@@ -43,7 +43,13 @@ def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
 
 
 PREFER_WEIGHT = 10.0
-"""LP weight of a caller's preferred foothold (the others are 0.5 to 4)."""
+"""LP weight of a caller's preferred foothold (the others are 0.5 to 4, MMCM lengths 12)."""
+
+MMCM_LENGTH_WEIGHT = 12.0
+"""LP weight of an MMCM step's length deviation from its keyframe (3 for the others): the arm's
+contact force is bounded, so the other steps take a shift first. Measured on paper_fig7: the
+walk to the first gap's edge stretched steps 7-9 to 0.74 m (cell [0.65, 0.75]) and the huge
+drop's MMCM step 8 then needed 5.1 m/s^2, outside the friction cones (a PlanError)."""
 
 
 def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
@@ -77,7 +83,8 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         if c.p is Mode.SLM:
             terms.append(({k + 1: 1.0, k: -1.0}, p.stop_step, 2.0))
         else:  # the keyframe's step length first, the tread centre second
-            terms += [({k + 1: 1.0, k: -1.0}, grid.value(c.q)[1], 3.0),
+            w = MMCM_LENGTH_WEIGHT if c.p is Mode.MMCM else 3.0
+            terms += [({k + 1: 1.0, k: -1.0}, grid.value(c.q)[1], w),
                       ({k + 1: 1.0}, to.x_center, 0.5)]
     for j, x in prefer.items():
         if 0 <= j < n:

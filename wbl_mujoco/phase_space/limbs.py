@@ -9,7 +9,10 @@ its single support, shifted by at most a quarter of it to steer the lateral swit
 back to the walking line y = 0. The lateral switch is then simultaneous with the sagittal
 one and the sway stays bounded. A plan that starts in a stop (step 0 SLM) stands with the
 first stance foot at y = -hip_width/2, the CoM at rest ``stop_inside`` inside it and the
-other foot already closed at its lateral foothold. Hands reach the side rail in MMCM steps and
+other foot already closed at its lateral foothold. A plan that ends in a stop
+(``Layout.end_in_stop``) closes that stop's free foot ``hip_width`` beside its stance foot and
+shifts the CoM from over the stance foot to the middle of the feet after its hold (no final
+closing swing). Hands reach the side rail in MMCM steps and
 ride with the CoM otherwise.
 """
 
@@ -153,17 +156,32 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             m.set_initial_state(y0, yd0)
             yp += m.pieces(st.t_curve, st.t_out - st.t_curve)
             place(k, m, st.t_curve, st.t_out)
+        elif k == K - 1 and lay.end_in_stop:
+            # the stop the plan ends in: its free foot closes hip_width beside the stance foot
+            # (no step follows to place it for), the CoM stays over the stance foot
+            Y[K] = Y[k] - _side(s) * p.hip_width
+            over = Y[k] - _side(s) * p.stop_inside
+            yp += _stop_lateral(p, st.t_in, y0, yd0, st.rest, st.t_out, over, None)
         else:
             Y[k + 1] = chain_foot(k + 1)
             over = Y[k] - _side(s) * p.stop_inside
             yp += _stop_lateral(p, st.t_in, y0, yd0, st.rest, st.launch, over, None)
             yp.append(hermite(st.launch, st.t_out, over, 0.0, 0.0, entry(k + 1)[1]))
-    # final stop on the last foothold, the other foot closes beside it
     sK = stance_foot(K)
-    y0, yd0 = y_state(sag.times[-1].t_out)
     y_close = Y[K] - _side(sK) * p.hip_width
-    yp += _stop_lateral(p, sag.times[-1].t_out, y0, yd0, sag.t_final_rest, sag.t_end,
-                        Y[K] - _side(sK) * p.stop_inside, 0.5 * (Y[K] + y_close))
+    if lay.end_in_stop:
+        # the plan ends in its last stop's closed stance: the CoM shifts from over the stance
+        # foot to the middle of the feet (as in a final stop) and stands there
+        t0 = sag.times[-1].t_out
+        over, mid = y_state(t0)[0], 0.5 * (Y[K - 1] + Y[K])
+        t_shift = min(t0 + p.stop_shift_s, t0 + 0.8 * (sag.t_end - t0))
+        yp += [hermite(t0, t_shift, over, 0.0, mid, 0.0),
+               hermite(t_shift, sag.t_end, mid, 0.0, mid, 0.0)]
+    else:
+        # final stop on the last foothold, the other foot closes beside it
+        y0, yd0 = y_state(sag.times[-1].t_out)
+        yp += _stop_lateral(p, sag.times[-1].t_out, y0, yd0, sag.t_final_rest, sag.t_end,
+                            Y[K] - _side(sK) * p.stop_inside, 0.5 * (Y[K] + y_close))
     yp = [q for q in yp if q.t1 > q.t0] or yp[:1]
 
     # ---- feet ---------------------------------------------------------------------
@@ -201,9 +219,10 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             swing(o, lift, lift + p.close_s, P[k + 1])
         else:
             swing(o, st.t_curve + p.double_support_s, st.t_out, P[k + 1])
-    o = 1 - sK
-    lift = sag.t_final_rest + p.settle_s
-    swing(o, lift, lift + p.close_s, (lay.X[K], y_close, Zt[K]))
+    if not lay.end_in_stop:  # (a plan that ends in a stop has its feet closed already)
+        o = 1 - sK
+        lift = sag.t_final_rest + p.settle_s
+        swing(o, lift, lift + p.close_s, (lay.X[K], y_close, Zt[K]))
     for f in (0, 1):
         stance_until(f, sag.t_end)
     feet = [Timeline(fpieces[0]), Timeline(fpieces[1])]

@@ -19,7 +19,10 @@ foot (right) stands at x_0 and the other ``initial_rear_gap`` behind it; the CoM
 step 0's keyframe apex. A first SLM step (a stop right after a swing, :mod:`.walks`) starts
 in that stop's hold: the stance foot at x_0, the other foot closed at x_1, the CoM at rest at
 x_0 + ``slm_rest_offset`` over the stance foot; it stands ``initial_hold_s`` plus the stop's
-hold, then relaunches to step 1 as after a stop inside a walk.
+hold, then relaunches to step 1 as after a stop inside a walk. A plan ends at rest in double
+support: a final stop on x_K (the other foot closes beside it), or, with ``end_in_stop`` (a
+stop right before a swing), in the last stop's hold, its free foot closed at x_K ahead of the
+stance foot, then ``end_hold_s`` at rest there (no relaunch, no second closing swing).
 """
 
 from __future__ import annotations
@@ -51,7 +54,8 @@ def safe_x(tread: Tread, x: float, p: PlannerParams) -> float:
     return tread.x_center if lo > hi else min(max(x, lo), hi)
 
 
-def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
+def _check(commands: Sequence[StepCommand], treads: Sequence[Tread],
+           end_in_stop: bool = False) -> None:
     if not commands:
         raise PlanError("no steps to plan")
     for i, c in enumerate(commands):
@@ -67,15 +71,24 @@ def _check(commands: Sequence[StepCommand], treads: Sequence[Tread]) -> None:
                             f"{commands[i - 1].to_tread}")
         if treads[c.to_tread].crack:
             raise PlanError(f"step {i} lands on cracked tread {c.to_tread}")
-    if commands[-1].p is Mode.SLM:
+    if commands[-1].p is Mode.SLM and not end_in_stop:
         raise PlanError(f"the last step {commands[-1].k} is a {commands[-1].p} step: a stop "
                         "needs the step after it (its relaunch)")
+    if end_in_stop and commands[-1].p is not Mode.SLM:
+        raise PlanError(f"end_in_stop: the last step {commands[-1].k} is a {commands[-1].p} "
+                        "step, not a stop (SLM)")
+
+
+def _human_tread(treads: Sequence[Tread], c: StepCommand) -> Tread | None:
+    """The tread whose human stop ``c`` waits for: the first uncracked tread ahead of its own
+    (beyond the gap for a stop right before a swing)."""
+    return next((tr for tr in treads[c.to_tread + 1:] if not tr.crack), None)
 
 
 def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
             p: PlannerParams, waits: Mapping[int, float] | None = None,
             pinned: Mapping[int, float] | None = None,
-            prefer: Mapping[int, float] | None = None
+            prefer: Mapping[int, float] | None = None, end_in_stop: bool = False
             ) -> tuple[Layout, list[float], tuple[float, float]]:
     c0 = commands[0].from_tread
     X = plan_footholds(commands, treads, grid, p, pinned, prefer)
@@ -89,7 +102,7 @@ def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyf
             if waits is not None and c.k in waits:
                 wait = waits[c.k]
             else:
-                nxt = treads[c.to_tread + 1] if c.to_tread + 1 < len(treads) else None
+                nxt = _human_tread(treads, c)
                 wait = (nxt.human_s or 0.0) if nxt is not None else 0.0
             hold[c.k] = 2 * p.settle_s + p.close_s + wait + p.human_margin_s
     if commands[0].p is Mode.SLM:
@@ -100,7 +113,7 @@ def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyf
         rear = safe_x(treads[c0], x0 - p.initial_rear_gap, p)
         x_rest0 = x0 - p.launch_fraction * (x0 - rear)
     lay = Layout([c.p for c in commands], X, v, hold, x_rest0,
-                 *map(float, grid.value(grid.nominal)))
+                 *map(float, grid.value(grid.nominal)), end_in_stop=end_in_stop)
     return lay, Zt, (rear, x0)
 
 
@@ -152,7 +165,8 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
                grid: KeyframeGrid | None = None, params: PlannerParams | None = None,
                waits: Mapping[int, float] | None = None,
                pinned: Mapping[int, float] | None = None,
-               prefer: Mapping[int, float] | None = None) -> Plan:
+               prefer: Mapping[int, float] | None = None, *,
+               end_in_stop: bool = False) -> Plan:
     """Plan the walking steps ``commands`` over ``treads`` (see the module docstring); a PM
     command is a PlanError (plan the walks around a swing with :func:`~.walks.plan_walks`).
 
@@ -162,11 +176,16 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     the sensor sees the tread clear, not at a time written in the scenario. ``pinned`` fixes
     sagittal footholds x_j [m] (stance foothold of step j): a replan keeps the planted ones;
     ``prefer`` pulls footholds toward given x_j [m] (see :func:`plan_footholds`).
+
+    ``end_in_stop``: the last step is a stop (SLM) that a swing follows (a human beyond the
+    gap, :func:`~.walks.plan_walk`): the plan ends in that stop's hold, at rest over its stance
+    foot x_{K-1} with the other foot closed at x_K, and then stands ``end_hold_s`` in that
+    stance (no relaunch, no final closing swing). Without it a last SLM step is a PlanError.
     """
     grid = grid or KeyframeGrid()
     p = params or PlannerParams()
-    _check(commands, treads)
-    lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer)
+    _check(commands, treads, end_in_stop)
+    lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer, end_in_stop)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
     omega = [w0] * K

@@ -5,8 +5,10 @@ in time from rest: a launch (SLM law) to the apex of step 0, then per step the m
 curve until it meets the next step's entry curve (a PIPM hyperbola at its keyframe apex, or the
 stop branch of an SLM), and a final stop. A plan whose step 0 is an SLM starts in its hold
 instead (at rest at its rest position: a stand of ``initial_hold_s``, the hold, the relaunch
-to step 1). The steps are walking steps (PIPM, MMCM, SLM): a swing (PM) is planned around,
-between walks (:mod:`.walks`).
+to step 1). A plan that ends in a stop (``Layout.end_in_stop``: a swing follows it) has no
+relaunch from its last step, an SLM: it stops and holds as any stop, and the final stop is
+then ``end_hold_s`` more at rest at that stop's rest position. The steps are walking steps
+(PIPM, MMCM, SLM): a swing (PM) is planned around, between walks (:mod:`.walks`).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ class Layout:
     x_rest0: float  # CoM x at t = 0 [m]
     v_nominal: float
     l_nominal: float
+    end_in_stop: bool = False  # the last step is a stop the plan ends in (no relaunch)
 
 
 @dataclass
@@ -94,8 +97,10 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
             m = SLM()
             rest = lay.X[j] + p.slm_rest_offset
             decel = _stop_decel(lay, j, rest, p) if j > 0 else p.stop_decel
-            m.set_parameters(rest, decel, lay.hold_s[j],
-                             (lay.X[j + 1], _entry_velocity(lay, j + 1)))
+            # the last stop of a plan that ends in it: no launch (exit at rest)
+            out = (rest, 0.0) if j == K - 1 and lay.end_in_stop else \
+                (lay.X[j + 1], _entry_velocity(lay, j + 1))
+            m.set_parameters(rest, decel, lay.hold_s[j], out)
             return m, rest
         return _hyperbola(lay, j, omega[j]), lay.X[j]
 
@@ -164,6 +169,14 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         t += dur
         st.t_out = t
         state = (s_out.x, s_out.xd)
+    if lay.end_in_stop:
+        # the plan ends in its last stop: at rest there since its hold, stand end_hold_s more
+        rest = lay.X[K - 1] + p.slm_rest_offset
+        pieces.append(Piece(t, t + p.end_hold_s, POLY, rest, 0.0, 0.0, 0.0))
+        segments.append(Segment(K, t, t + p.end_hold_s, Mode.SLM, "hold"))
+        knots.append((lay.X[K] + 1.0, True))
+        return Sagittal(pieces, segments, times, knots, t_launch, t, t + p.end_hold_s, rest,
+                        mmcm)
     # final stop
     fin, _ = entry(K)
     fin.set_initial_state(*state)

@@ -10,7 +10,9 @@ one walk whose final stop puts the feet at the gap's edge (:func:`edge_foothold`
 takes the robot from there to rest on the far tread, on the feet where the next walk starts
 (:func:`landing_feet`; the plan's ``initial_state``); and so on. A walk after a swing that
 starts with a stop (a human on the tread ahead) starts in that stop's hold: at rest over its
-stance foot (the rear one), the other foot closed ahead of it. Step indices stay global
+stance foot (the rear one), the other foot closed ahead of it; a walk before a swing that
+ends with a stop (a human beyond the gap) ends in that stop's hold, its closed (front) foot at
+the gap's edge, and the swing starts from there. Step indices stay global
 (the discrete trace); each walk is planned with its commands renumbered from 0.
 """
 
@@ -88,6 +90,22 @@ def landing_feet(tread: Tread) -> tuple[float, float]:
     return rear, rear + LANDING_STAGGER
 
 
+FINAL_LANDING_MARGIN = 0.25
+"""Sole centres [m] of a swing onto the last tread land this far beyond its near edge, side by
+side :data:`FINAL_LANDING_HALF_WIDTH` off the centre line (the stand-alone swing's landing: at
+x_start + 0.225 and y = +-0.1 the closed loop tipped forward, 30 deg, in the recover)."""
+
+FINAL_LANDING_HALF_WIDTH = 0.15
+"""[m], wider than the walking stance (0.1): the landing catches a lateral sway."""
+
+
+def final_landing(tread: Tread) -> tuple[tuple[float, float, float], ...]:
+    """(left, right) sole centres [m] where a swing onto the *last* tread lands (no walk after
+    it, :data:`FINAL_LANDING_MARGIN`)."""
+    x, y = tread.x_start + FINAL_LANDING_MARGIN, FINAL_LANDING_HALF_WIDTH
+    return (x, y, tread.height), (x, -y, tread.height)
+
+
 def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
               grid: KeyframeGrid, params: PlannerParams,
               waits: Mapping[int, float] | None = None,
@@ -95,15 +113,13 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
     """Plan the walk that starts at global step ``k0`` (module docstring): up to the next PM
     step, ending with the feet at the gap's edge; after a swing (``k0`` > 0 following a PM
     step), from the landing stance (:func:`landing_feet`; a walk that starts with a stop starts
-    in its hold, at rest on those feet). ``waits`` (global step -> SLM wait [s]) and ``pinned``
+    in its hold, at rest on those feet; a walk whose last step is a stop ends in its hold,
+    the closed front foot at the edge). ``waits`` (global step -> SLM wait [s]) and ``pinned``
     (the walk's own index -> foothold x [m]) as in :func:`plan_steps`."""
     span = span_at(commands, k0)
     if span.k1 == k0:
         raise PlanError(f"step {k0}: a swing needs a walking step before it (to the gap's "
                         "edge) and the robot does not stand there")
-    if span.swing_after and span.k1 == len(commands) - 1:
-        raise PlanError(f"the last step {span.k1} is a swing: it needs the step after it (its "
-                        "landing)")
     cmds = local_commands(commands, span)
     pins = dict(pinned or {})
     p = params
@@ -118,16 +134,22 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
         else:
             pins.setdefault(0, front)
             p = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
+    # before a swing the front foot stands at the gap's edge: x_K, where the final stop closes
+    # the feet, or where a stop right before the swing (a human beyond the gap) closes its
+    # free foot; the plan then ends in that stop's hold (end_in_stop)
+    end_in_stop = span.swing_after and cmds[-1].p is Mode.SLM
     prefer = {len(cmds): edge_foothold(treads[cmds[-1].to_tread], p)} if span.swing_after \
         else {}
-    plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer)
+    plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer,
+                      end_in_stop=end_in_stop)
     return span, plan
 
 
 def plan_walks(commands: Sequence[StepCommand], treads: Sequence[Tread],
                grid: KeyframeGrid | None = None, params: PlannerParams | None = None,
                waits: Mapping[int, float] | None = None) -> tuple[tuple[WalkSpan, Plan], ...]:
-    """Every walk of ``commands`` in order (the swings between them are not planned here)."""
+    """Every walk of ``commands`` in order (the swings between and after them are not planned
+    here; a sequence may end with a swing onto its last tread, :func:`final_landing`)."""
     grid = grid or KeyframeGrid()
     params = params or PlannerParams()
     out: list[tuple[WalkSpan, Plan]] = []

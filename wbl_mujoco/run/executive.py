@@ -132,8 +132,7 @@ class Executive:
             return ()
         moves = sense_ahead(self.sensor, data, self.treads, cur, self.rule,
                             max_moves=HORIZON_MOVES + 1)
-        while moves and moves[-1].e in (EnvAction.SC, EnvAction.HA):  # see _look_ahead
-            moves.pop()
+        self._drop_open_end(moves)
         self.commands = tuple(self._commands(moves, 0, self.decider.fork()))
         self._open_waits()
         return self.commands
@@ -202,15 +201,25 @@ class Executive:
         move, rule = self._committed
         ahead = sense_ahead(self.sensor, data, self.treads, move.from_tread, rule,
                             first=move, max_moves=HORIZON_MOVES + 1)[1:]
-        # the planner ends a plan on a normal step: a swing or stop at the end of what the
-        # sensor sees waits until the move after it is seen
-        while ahead and ahead[-1].e in (EnvAction.SC, EnvAction.HA):
-            ahead.pop()
+        self._drop_open_end(ahead)
         new = self.commands[:k + 1] + tuple(self._commands(ahead, k + 1, self.decider.fork()))
-        if new[-1].p in (Mode.PM, Mode.SLM) or new == self.commands:
+        if (new[-1].p is Mode.SLM or (new[-1].p is Mode.PM and not self._onto_last(new[-1]))
+                or new == self.commands):
             return None
         self.commands = new
         return self._replan(k, why)
+
+    def _onto_last(self, move: Move | StepCommand) -> bool:
+        """The move lands on the map's last tread (nothing is planned after it)."""
+        return move.to_tread == len(self.treads) - 1
+
+    def _drop_open_end(self, moves: list[Move]) -> None:
+        """The planner ends a walk on a normal step: a swing or stop at the end of what the
+        sensor sees waits until the move after it is seen; a swing onto the last tread stays
+        (the robot lands there and stands)."""
+        while moves and moves[-1].e in (EnvAction.SC, EnvAction.HA) and not (
+                moves[-1].e is EnvAction.SC and self._onto_last(moves[-1])):
+            moves.pop()
 
     def _replan(self, k: int, why: str) -> Replan:
         self.waits = {j: w for j, w in self.waits.items() if j <= k}
