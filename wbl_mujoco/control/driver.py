@@ -61,7 +61,6 @@ from wbl_mujoco.control.plan_adapter import phase_from_reference
 from wbl_mujoco.control.pm_swing import (
     TOUCH_AFTER,
     PendulumSwing,
-    SwingPhase,
     SwingTargets,
     SwingTimes,
 )
@@ -500,7 +499,7 @@ class ScenarioDriver:
         self.t0 = 0.0  # simulation time [s] at which the current walk's plan clock started
         self._k_now = 0
         self.swing: PendulumSwing | None = None
-        self._released = self._arm_homed = False
+        self._released = False
         self._next: tuple[WalkSpan, Plan] | None = None
         self._grasp: GraspManager | None = None
         self.violations: list[Violation] = []
@@ -665,21 +664,12 @@ class ScenarioDriver:
                         self._replan(new_plan, tau)
                         replans.append((float(d.time), new_plan.reason))
                 support, refs = swing.references(d)
-                if swing.phase in (SwingPhase.STAND, SwingPhase.DONE):
-                    # the walk's posture takes the released arm home (its IK reference below)
-                    refs = dataclasses.replace(refs, hands=(None, None))
                 if swing.released and not self._released:
                     # on both feet with the walking gains (the swing applied them): the
                     # driver's own arm and pelvis weights on top
                     self._released = True
                     self._set_arm_weights((True, True))
                     self._pelvis_stop = False  # the walking pelvis gains are on
-                if swing.phase is SwingPhase.STAND and not self._arm_homed:
-                    # the grasping arm's reference goes home while the robot stands
-                    ctl.ik.home_joints([n for n in JOINT_NAMES
-                                        if n.startswith(SIDES[SWING_HAND])
-                                        and ("shoulder" in n or "elbow" in n)])
-                    self._arm_homed = True
             self._k_now = k
             ctl.set_support(support)
             ctl.set_references(refs)
@@ -791,7 +781,7 @@ class ScenarioDriver:
             landing=landing, com_rest=com_rest, gap=(gap.x_start, gap.x_end),
             floor=max(before.height, after.height))
         self._arm_free = None  # the walking arm weights come back at the release
-        self._released = self._arm_homed = False
+        self._released = False
         self.swing = PendulumSwing(ctl, self._grasp if self.grasp_enabled else None,
                                    SWING_HAND, targets, self.model, SWING_TIMES,
                                    landed_gains=self._walk_gains)

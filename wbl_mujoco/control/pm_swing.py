@@ -439,6 +439,10 @@ class PendulumSwing:
                                    float(tg.landing[:, 2].mean()) + tg.rest_height]
         elif ph is SwingPhase.RECOVER and tau >= tm.recover:
             self._enter(SwingPhase.STAND, t)
+            # the released arm goes home with the posture task: its IK state first (the
+            # straight-up grasping arm, shoulder pitch at its -3.2 rad limit, otherwise stays)
+            ctl.ik.home_joints([n for n in JOINT_NAMES if n.startswith(SIDES[self.hand])
+                                and ("shoulder" in n or "elbow" in n)])
         elif ph is SwingPhase.STAND and tau >= tm.stand:
             self._enter(SwingPhase.DONE, t)
         self.held = held
@@ -489,7 +493,9 @@ class PendulumSwing:
             side = 1.0 if hand == 0 else -1.0  # the hand comes down beside the hip
             low = np.r_[self._rest[0], self._rest[1] + side * ARM_DOWN_Y,
                         float(tg.landing[:, 2].mean()) + ARM_DOWN_Z]
-            hands[hand] = FrameReference(self._release_hand + s * (low - self._release_hand))
+            if ph is SwingPhase.RECOVER:  # standing: the posture takes the arm home
+                hands[hand] = FrameReference(self._release_hand
+                                             + s * (low - self._release_hand))
             r0 = self._torso_release
             torso = r0 @ pin.exp3(s * pin.log3(r0.T @ _level(r0)))
         if ph is SwingPhase.SWING:
