@@ -184,6 +184,7 @@ class WholeBodyController:
                 eps_abs=g.qp_eps, max_iter=g.qp_max_iter, max_iter_in=g.qp_max_iter_in,
                 joint_limits=self._joint_limits if g.joint_limit_horizon > 0.0 else None,
                 limit_horizon=max(g.joint_limit_horizon, 1e-3),
+                relax_fallback=g.qp_relax_fallback,
             )
             qp.set_force_reference(self.kin.mass)
             self._qps[self.support] = qp

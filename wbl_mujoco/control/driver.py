@@ -131,7 +131,7 @@ stairs_moderate but tips flat_walk in step 2, 0.77 lets an arm touch the rail in
 WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_weight=30.0,
                              torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
                              pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
-                             ik_obstacle_margin=0.05)
+                             ik_obstacle_margin=0.05, qp_relax_fallback=False)
 """Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
 up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10

@@ -38,6 +38,9 @@ class ControllerGains:
             scene's obstacles (treads, handrails) [m].
         qp_eps: ProxSuite absolute tolerance; qp_max_iter, qp_max_iter_in: its outer and inner
             iteration caps.
+        qp_relax_fallback: an infeasible QP falls back on the relaxed problem (no torque or
+            joint-limit bounds) before the previous torques (False: straight to the previous
+            torques).
     """
 
     com_weight: float = 10.0
@@ -74,3 +77,4 @@ class ControllerGains:
     qp_eps: float = 1e-6
     qp_max_iter: int = 50
     qp_max_iter_in: int = 30
+    qp_relax_fallback: bool = True

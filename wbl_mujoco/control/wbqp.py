@@ -85,7 +85,9 @@ class WholeBodyQP:
         joint_limits: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
         limit_horizon: float = 0.02,
         max_joint_acc: float = 1000.0,
+        relax_fallback: bool = True,
     ) -> None:
+        self.relax_fallback = relax_fallback
         self.nv = nv
         self.nj = nv - 6
         self.contacts = tuple(contacts)
@@ -248,9 +250,10 @@ class WholeBodyQP:
         Cascade: warm-started solve; on failure a cold re-initialised solve; then the same
         problem with the joint-limit braking horizon 2x and 4x longer (:attr:`softened`); then
         the relaxed problem (no torque or joint-limit bounds, and ProxSuite's
-        closest-primal-feasible solution if even that is infeasible); then the previous
-        torques. Anything but the first three counts as a failure (:attr:`failures`;
-        :attr:`relaxed` counts the relaxed solves) and is logged.
+        closest-primal-feasible solution if even that is infeasible; skipped without
+        ``relax_fallback``); then the previous torques. Anything but the first three counts
+        as a failure (:attr:`failures`; :attr:`relaxed` counts the relaxed solves) and is
+        logged.
         """
         t0 = time.perf_counter()
         self._assemble(kin, tasks)
@@ -264,8 +267,10 @@ class WholeBodyQP:
         fallback = None
         if not ok:
             first_status = status
-            self._relax()
-            relaxed_ok, status, iters = self._attempt(reinit=True, closest=True)
+            relaxed_ok = False
+            if self.relax_fallback:
+                self._relax()
+                relaxed_ok, status, iters = self._attempt(reinit=True, closest=True)
             self.failures += 1
             if relaxed_ok:
                 self.relaxed += 1
