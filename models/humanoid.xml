@@ -118,6 +118,7 @@
                   <geom name="left_foot_c2" class="left_corner" pos="-0.075 -0.045 -0.05"/>
                   <geom name="left_foot_c3" class="left_corner" pos="-0.075 0.045 -0.05"/>
                   <site name="left_sole" pos="0.035 0 -0.06" size="0.01" rgba="1 1 0 0.5"/>
+                  <site name="left_toe" pos="0.145 0 -0.06" size="0.008" rgba="1 0.5 0 0.5"/>
                 </body>
               </body>
             </body>
@@ -161,6 +162,7 @@
                   <geom name="right_foot_c2" class="right_corner" pos="-0.075 -0.045 -0.05"/>
                   <geom name="right_foot_c3" class="right_corner" pos="-0.075 0.045 -0.05"/>
                   <site name="right_sole" pos="0.035 0 -0.06" size="0.01" rgba="1 1 0 0.5"/>
+                  <site name="right_toe" pos="0.145 0 -0.06" size="0.008" rgba="1 0.5 0 0.5"/>
                 </body>
               </body>
             </body>

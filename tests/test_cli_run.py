@@ -190,6 +190,21 @@ def test_gate_crack_swing(tmp_path) -> None:
 
 
 @pytest.mark.sim
+def test_gate_huge_drop(tmp_path) -> None:
+    """The huge drop is sensed; the automaton answers lh_af (MMCM): the fore hand braces on
+    the upper tread's rail while the stance foot, its heel lifted at the dorsiflexion limit,
+    lowers the CoM 0.15 m; the hand lets go, the foot lands on the lower tread, and the robot
+    walks on to the end."""
+    report = tmp_path / "d.json"
+    assert main(["run", str(GATE / "huge_drop.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    drops = [s for s in data["steps"] if (s["e"], s["s"], s["p"]) == ("hd", "lh_af", "MMCM")]
+    assert len(drops) == 1 and drops[0]["verdict"] == "ok", drops
+    assert data["violations"] == [] and data["qp_failures"] == 0
+
+
+@pytest.mark.sim
 def test_gate_stairs(tmp_path) -> None:
     report = tmp_path / "s.json"
     assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet", "--json",

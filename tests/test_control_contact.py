@@ -123,3 +123,55 @@ def test_point_contact_bounds_and_validation(setup):
         SurfaceContact("bad", robot.sole_frames[0], np.zeros((2, 3)))
     with pytest.raises(WblError, match="need mu > 0"):
         SurfaceContact("bad", robot.sole_frames[0], corners[0], mu=0.0)
+
+
+def test_toe_contact_holds_the_toe_edge_and_frees_its_pitch(setup):
+    """The 5 motion rows of a heel-off foot: the toe frame's origin and its roll and yaw stay
+    put, the pitch about the edge does not enter; the forces act at the two toe corners."""
+    from wbl_mujoco.control.contact import ToeContact
+    from wbl_mujoco.control.sole_corners import toe_corners
+
+    robot, model, _ = setup
+    toes = toe_corners(model, RobotIndex.from_model(model, "robot/"))
+    np.testing.assert_allclose(toes[0], [[0.0, -0.045, 0.0], [0.0, 0.045, 0.0]], atol=1e-12)
+    kin = _state(robot, seed=3)
+    contact = ToeContact("left_foot", robot.toe_frames[0], toes[0])
+    assert contact.motion_dim == 5 and contact.force_dim == 6
+    jc, rhs = contact.motion_rows(kin.model, kin.data, kin.v)
+    j6 = pin.getFrameJacobian(kin.model, kin.data, robot.toe_frames[0], LWA)
+    rot = kin.frame_pose(robot.toe_frames[0]).rotation
+    np.testing.assert_allclose(jc[:3], j6[:3], atol=1e-12)
+    np.testing.assert_allclose(jc[3], rot[:, 0] @ j6[3:], atol=1e-12)
+    np.testing.assert_allclose(jc[4], rot[:, 2] @ j6[3:], atol=1e-12)
+    # a velocity that pitches the foot about its toe edge satisfies every row
+    pitch = np.linalg.lstsq(j6, np.concatenate([np.zeros(3), rot[:, 1]]), rcond=None)[0]
+    np.testing.assert_allclose(jc @ pitch, 0.0, atol=1e-9)
+    roll = np.linalg.lstsq(j6, np.concatenate([np.zeros(3), rot[:, 0]]), rcond=None)[0]
+    assert abs((jc @ roll)[3]) > 0.5
+    # the generalised force of the corner forces is that of the corner points
+    f = np.random.default_rng(2).normal(size=6)
+    jf = contact.force_jacobian(kin.data, jc)
+    expected = np.zeros(robot.model.nv)
+    for i, c in enumerate(toes[0]):
+        r = rot @ c
+        skew = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+        expected += (j6[:3] - skew @ j6[3:]).T @ f[3 * i : 3 * i + 3]
+    np.testing.assert_allclose(jf.T @ f, expected, atol=1e-10)
+    with pytest.raises(WblError):
+        ToeContact("left_foot", robot.toe_frames[0], toes[0][:1])
+
+
+def test_heel_off_rule():
+    from wbl_mujoco.control.heel_off import HeelOffRule
+
+    rule = HeelOffRule(margin=0.05, lead=0.10)
+    flat, sole = np.eye(3), np.zeros(3)
+    ahead, over = np.array([0.2, 0.0, 0.7]), np.array([0.05, 0.0, 0.7])
+    assert rule.lifts(-1.17, -1.2, sole, flat, ahead)
+    assert not rule.lifts(-1.10, -1.2, sole, flat, ahead)  # ankle not at its limit
+    assert not rule.lifts(-1.19, -1.2, sole, flat, over)  # the foot carries the CoM
+    yawed = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # sole x = world y
+    assert not rule.lifts(-1.19, -1.2, sole, yawed, ahead)
+    assert not HeelOffRule(margin=0.0).lifts(-1.2, -1.2, sole, flat, ahead)
+    with pytest.raises(WblError):
+        HeelOffRule(lead=-0.1)

@@ -227,16 +227,12 @@ rise = 0.0
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "measured: the fore (left) hand's reach forward to the rail of the dropped tread (point "
-    "(0.95, 0.4, 0.75), planned 1.082-1.681 s) starts in step 0 (mu) and tips the torso: 30 deg "
-    "at 0.98 s, before the touch. With the firm torso from 0.4 s before the push (instead of "
-    "0.1) and a 0.15 m lift (instead of 0.3) the hd step completes: the hand pushes from its "
-    "touch at 1.278 s to the release at 1.681 s, contact mismatch 0.086 s (> 0.05: the right "
-    "foot is down before the release), landing (1.174, -0.080, -0.111); step 2 then runs at "
-    "1.2 m/s (plan 0.8) and the robot falls at 2.32 s; those settings break stairs_huge's step 0 "
-    "(length 0.527 m) or step 2"))
 def test_huge_drop_step_braces_on_the_rail(tmp_path: Path) -> None:
+    """Step 1 (hd, lh_af): the fore (left) hand braces on the upper tread's rail just ahead
+    of the stance foot (:data:`~wbl_mujoco.phase_space.limbs.BRACE_OFFSETS`) and lets go at
+    :data:`~wbl_mujoco.phase_space.limbs.BRACE_RELEASE` of the step; the stance foot lifts its
+    heel at its dorsiflexion limit (:mod:`~wbl_mujoco.control.heel_off`). Before both, the reach
+    to the lower tread's rail tipped the torso 30 deg before the touch."""
     path = tmp_path / "hd_first.toml"
     path.write_text(HD_FIRST)
     scenario = load_scenario(path)

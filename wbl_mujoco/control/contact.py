@@ -125,6 +125,8 @@ class SurfaceContact(Contact):
         kd: motion-row velocity damping [1/s].
     """
 
+    min_corners = 3  # a surface: three corners or more span the sole
+
     def __init__(
         self,
         name: str,
@@ -137,8 +139,10 @@ class SurfaceContact(Contact):
         kd: float = 0.0,
     ) -> None:
         c = np.asarray(corners, dtype=np.float64)
-        if c.ndim != 2 or c.shape[1] != 3 or c.shape[0] < 3:
-            raise WblError(f"contact {name!r}: corners must have shape (k>=3, 3), got {c.shape}")
+        k_min = self.min_corners
+        if c.ndim != 2 or c.shape[1] != 3 or c.shape[0] < k_min:
+            raise WblError(f"contact {name!r}: corners must have shape (k>={k_min}, 3), "
+                           f"got {c.shape}")
         if mu <= 0.0 or not 0.0 <= fmin < fmax or kd < 0.0:
             raise WblError(f"contact {name!r}: need mu > 0, 0 <= fmin < fmax, kd >= 0")
         n = np.asarray(normal, dtype=np.float64)
@@ -189,6 +193,54 @@ class SurfaceContact(Contact):
         """(k, 3) world positions of the corners [m] (``data`` after updateFramePlacements)."""
         pose = data.oMf[self.frame]
         return (pose.rotation @ self.corners.T).T + pose.translation
+
+
+class ToeContact(SurfaceContact):
+    r"""A heel-off sole: the foot rests on its toe edge and may pitch about it.
+
+    The frame is the toe frame (origin at the middle of the toe edge, axes of the sole:
+    :math:`e_y` the edge's direction); the forces are those of the two toe corners, as in
+    :class:`SurfaceContact`. The motion rows keep the toe edge fixed, 5 rows instead of 6:
+
+    .. math:: J_{lin} \dot\nu = -a_{lin}, \qquad
+              e_x^\top J_{ang} \dot\nu = -e_x^\top \alpha, \quad
+              e_z^\top J_{ang} \dot\nu = -e_z^\top \alpha
+
+    (:math:`a_{lin}, \alpha` the frame's drift accelerations, world axes, :math:`e_x, e_z` the
+    sole's axes in the world; with :math:`\omega \cdot e_x = 0` held, :math:`\dot e_x = \omega
+    \times e_x` adds nothing). The pitch about :math:`e_y` is free: the heel rises, which a
+    flat stance foot at its dorsiflexion limit cannot do.
+    """
+
+    min_corners = 2  # an edge: the two toe corners
+
+    def __init__(self, name: str, frame: int, corners: npt.ArrayLike, mu: float = 0.7,
+                 fmin: float = 1.0, fmax: float = 1500.0,
+                 normal: npt.ArrayLike = (0.0, 0.0, 1.0), kd: float = 0.0) -> None:
+        super().__init__(name, frame, corners, mu=mu, fmin=fmin, fmax=fmax, normal=normal,
+                         kd=kd)
+        self.motion_dim = 5
+        self._j6: np.ndarray | None = None
+
+    def motion_rows(
+        self, model: pin.Model, data: pin.Data, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        j6 = pin.getFrameJacobian(model, data, self.frame, _LWA)
+        acc = pin.getFrameClassicalAcceleration(model, data, self.frame, _LWA).vector
+        rot = data.oMf[self.frame].rotation
+        sel = np.zeros((5, 6))
+        sel[0:3, 0:3] = np.eye(3)
+        sel[3, 3:6] = rot[:, 0]
+        sel[4, 3:6] = rot[:, 2]
+        jc = sel @ j6
+        self._j6 = j6
+        return jc, -(sel @ acc) - self.kd * (jc @ v)
+
+    def force_jacobian(self, data: pin.Data, jc: np.ndarray) -> np.ndarray:
+        # the corner forces act through the toe frame's full 6-D Jacobian (jc has 5 rows)
+        if self._j6 is None:
+            raise WblError(f"contact {self.name!r}: motion_rows before force_jacobian")
+        return self.generator(data).T @ self._j6
 
 
 class PointContact(Contact):

@@ -27,9 +27,10 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
+from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact, ToeContact
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.hand_push import HandBox
+from wbl_mujoco.control.heel_off import HeelOffRule
 from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.control.references import (
@@ -40,7 +41,7 @@ from wbl_mujoco.control.references import (
     SupportSet,
     TaskReferences,
 )
-from wbl_mujoco.control.sole_corners import sole_corners
+from wbl_mujoco.control.sole_corners import sole_corners, toe_corners
 from wbl_mujoco.control.tasks import AngularMomentumTask, ComTask, FrameTask, PostureTask, Task
 from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
 from wbl_mujoco.exceptions import WblError
@@ -123,6 +124,18 @@ class WholeBodyController:
             )
             for i, side in enumerate(SIDES)
         )
+        toes = toe_corners(model, self.index)
+        self.toe_contacts = tuple(
+            ToeContact(
+                f"{side}_foot", self.robot.toe_frames[i], toes[i], mu=g.friction,
+                fmin=g.corner_fmin, kd=g.contact_kd,
+            )
+            for i, side in enumerate(SIDES)
+        )
+        self.heel_off_rule = HeelOffRule(g.heel_off_margin, g.heel_off_lead)
+        m_pin = self.robot.model
+        self._ankle_q = tuple(
+            int(m_pin.joints[m_pin.getJointId(f"{side}_ankle_pitch")].idx_q) for side in SIDES)
         self.hand_contacts = tuple(
             PointContact(
                 f"{side}_hand", self.robot.grasp_frames[i], bilateral=True, fmax=g.hand_fmax,
@@ -145,6 +158,14 @@ class WholeBodyController:
                       g.foot_kd)
             for i, side in enumerate(SIDES)
         )
+        # a heel-off foot's sole orientation, toward the reference IK's (whose pitch about the
+        # toe edge is weakly held level): without it the free pitch let the heel rise until
+        # the foot stood on its toes
+        self.heel_tasks = tuple(
+            FrameTask(self.robot.sole_frames[i], f"{side}_heel", g.foot_weight, g.foot_kp,
+                      g.foot_kd, mask=(0, 0, 0, 1, 1, 1))
+            for i, side in enumerate(SIDES)
+        )
         self.hand_tasks = tuple(
             FrameTask(self.robot.grasp_frames[i], f"{side}_hand", g.hand_weight, g.hand_kp,
                       g.hand_kd, mask=(1, 1, 1, 0, 0, 0))
@@ -159,6 +180,9 @@ class WholeBodyController:
         self._qps: dict[SupportSet, WholeBodyQP] = {}
         self._push_contacts: dict[tuple[int, tuple[float, float, float]], PointContact] = {}
         self.support = DOUBLE_SUPPORT
+        self._requested = DOUBLE_SUPPORT  # the caller's set (self.support adds heel-off)
+        self.heel_off_allowed = (False, False)  # per foot, the caller's (a step down)
+        self._toe_hold: list[tuple[np.ndarray, np.ndarray] | None] = [None, None]
         self.references: TaskReferences | None = None
         self.joint_reference: JointReference | None = None
         self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
@@ -174,7 +198,10 @@ class WholeBodyController:
         qp = self._qps.get(self.support)
         if qp is None:
             contacts: list[Contact] = [
-                c for c, on in zip(self.foot_contacts, self.support.feet, strict=True) if on
+                toe if heel else flat
+                for flat, toe, on, heel in zip(self.foot_contacts, self.toe_contacts,
+                                               self.support.feet, self.support.heel_off,
+                                               strict=True) if on
             ]
             contacts += [self._hand_contact(i) for i, on in enumerate(self.support.hands) if on]
             g = self.gains
@@ -245,7 +272,8 @@ class WholeBodyController:
         for task, (w, kp, kd) in (
                 (self.torso_task, (g.torso_weight, g.torso_kp, g.torso_kd)),
                 (self.pelvis_task, (g.pelvis_weight, g.pelvis_kp, g.pelvis_kd)),
-                *((t, (g.foot_weight, g.foot_kp, g.foot_kd)) for t in self.foot_tasks),
+                *((t, (g.foot_weight, g.foot_kp, g.foot_kd))
+                  for t in self.foot_tasks + self.heel_tasks),
                 *((t, (g.hand_weight, g.hand_kp, g.hand_kd)) for t in self.hand_tasks),
                 (self.posture_task, (g.posture_weight, g.posture_kp, g.posture_kd))):
             task.set_weight(w)
@@ -280,7 +308,41 @@ class WholeBodyController:
 
     def set_support(self, support: SupportSet) -> None:
         """Switch the contact set (call at a contact switch). A foot entering the set holds
-        the pose it has now; the new QP starts from the last torques."""
+        the pose it has now; a heel-off foot that stays in the set stays on its toe edge
+        (:meth:`_update_heel_off`); the new QP starts from the last torques."""
+        if support == self._requested:
+            return
+        self._requested = support
+        keep = tuple(h and on for h, on in zip(self.support.heel_off, support.feet, strict=True))
+        self._switch(dataclasses.replace(support, heel_off=(keep[0], keep[1])))
+
+    def allow_heel_off(self, feet: tuple[bool, bool]) -> None:
+        """Which feet may lift their heel (:meth:`_update_heel_off`) from now on: the caller's
+        plan knows where the trailing foot is left above the next foothold (a step down)."""
+        self.heel_off_allowed = (bool(feet[0]), bool(feet[1]))
+
+    def _update_heel_off(self) -> None:
+        """Put a trailing stance foot at its dorsiflexion limit on its toe edge
+        (:class:`~wbl_mujoco.control.heel_off.HeelOffRule`) when the caller allows it; it holds
+        the toe pose it has now."""
+        rule = self.heel_off_rule
+        if not rule.enabled:
+            return
+        heel = list(self.support.heel_off)
+        feet = self.support.feet
+        for i, on in enumerate(feet):
+            # only the one foot down lifts its heel (in a stop both feet carry the CoM)
+            if on and not heel[i] and not feet[1 - i] and self.heel_off_allowed[i]:
+                pose = self.kin.frame_pose(self.foot_contacts[i].frame)
+                a = self._ankle_q[i]
+                if rule.lifts(float(self.kin.q[a]), float(self.robot.model.lowerPositionLimit[a]),
+                              pose.translation, pose.rotation, self.kin.com):
+                    heel[i] = True
+                    self._toe_hold[i] = self._pose_of(self.toe_contacts[i].frame)
+        if tuple(heel) != self.support.heel_off:
+            self._switch(dataclasses.replace(self.support, heel_off=(heel[0], heel[1])))
+
+    def _switch(self, support: SupportSet) -> None:
         if support == self.support:
             return
         for i, on in enumerate(support.feet):
@@ -295,6 +357,9 @@ class WholeBodyController:
                     self._place_push_frame(i, np.asarray(normal, dtype=float))
             elif not on:
                 self._hand_hold[i] = None
+        for i, heel in enumerate(support.heel_off):
+            if not heel:
+                self._toe_hold[i] = None
         self.support = support
         self.qp.set_previous_torques(self._last_tau)
 
@@ -315,6 +380,9 @@ class WholeBodyController:
             self.pelvis_task.set_target(np.zeros(3), _level_with_heading_of(torso))
             tasks.append(self.pelvis_task)
         for i in range(len(SIDES)):
+            if self.support.heel_off[i]:
+                self.heel_tasks[i].set_target(np.zeros(3), self.ik.sole_rotation(i))
+                tasks.append(self.heel_tasks[i])
             if not self.support.feet[i]:
                 foot = refs.feet[i]
                 task = self.foot_tasks[i]
@@ -352,10 +420,13 @@ class WholeBodyController:
                 hands = tuple(r if r is not None else h
                               for h, r in zip(self._hand_hold, refs.hands, strict=True))
                 ik_refs = dataclasses.replace(refs, hands=(hands[0], hands[1]))
-            self.joint_reference = self.ik.update(ik_refs, hold, torso, dt_ik)
+            self.joint_reference = self.ik.update(ik_refs, hold, torso, dt_ik,
+                                                  toe_poses=(self._toe_hold[0],
+                                                             self._toe_hold[1]))
             ik_s = time.perf_counter() - ti
         self._tick += 1
         self.kin.update(q, v)
+        self._update_heel_off()
         tasks = self._set_targets(refs, self.joint_reference)
         result = self.qp.solve(self.kin, tasks)
         tau = self.index.write_ctrl(data, result.tau)

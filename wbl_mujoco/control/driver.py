@@ -100,6 +100,10 @@ SWITCH_WINDOW = 0.06
 """Half width [s] (plan time) of the window around a planned contact switch in which the
 contact set is not judged (a touchdown or lift-off takes a few ticks)."""
 
+HEEL_OFF_DROP = 0.02
+"""[m] A step whose landing lies this much below its foothold lets the stance foot lift its
+heel (:meth:`ScenarioDriver._heel_off_feet`)."""
+
 WALK_COM_HEIGHT = 0.73
 """Nominal CoM height [m] of the walking plans (the planner's default is 0.88), from the leg's
 reach. The hip is about 0.077 m below the CoM; the leg reaches 0.86 m from hip to sole (thigh
@@ -656,6 +660,7 @@ class ScenarioDriver:
                                            phase.references, touching, dt)
                 support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
                 self._stop_pelvis(tau, ref.k)
+                ctl.allow_heel_off(self._heel_off_feet(ref.k))
             else:
                 k = self._k_now
                 if self.hook is not None:
@@ -664,6 +669,7 @@ class ScenarioDriver:
                         self._replan(new_plan, tau)
                         replans.append((float(d.time), new_plan.reason))
                 support, refs = swing.references(d)
+                ctl.allow_heel_off((False, False))
                 if swing.released and not self._released:
                     # on both feet with the walking gains (the swing applied them): the
                     # driver's own arm and pelvis weights on top
@@ -839,6 +845,19 @@ class ScenarioDriver:
         task = self.controller.pelvis_task
         task.set_weight(w)
         task.set_gains(kp, kd)
+
+    def _heel_off_feet(self, k_local: int) -> tuple[bool, bool]:
+        """The stance foot of walk step ``k_local`` may lift its heel when the step goes down
+        (its landing :data:`HEEL_OFF_DROP` or more below the foothold): at this walking height
+        a flat trailing foot left above the next foothold runs into its dorsiflexion limit
+        (:mod:`~wbl_mujoco.control.heel_off`). On the level the heel stays down: there a
+        heel-off just before the other foot's touchdown cost 7 QP fallbacks in human_flat."""
+        steps = self.plan.steps
+        if not 0 <= k_local < len(steps):
+            return (False, False)
+        st = steps[k_local]
+        down = st.landing[2] < st.foothold[2] - HEEL_OFF_DROP
+        return (down and st.stance == 0, down and st.stance == 1)
 
     def _sample(self, tau: float) -> Reference:
         ref = self.plan.sample(tau)

@@ -41,6 +41,9 @@ class ControllerGains:
         qp_relax_fallback: an infeasible QP falls back on the relaxed problem (no torque or
             joint-limit bounds) before the previous torques (False: straight to the previous
             torques).
+        heel_off_margin, heel_off_lead: a trailing stance foot this close to its ankle's
+            dorsiflexion limit [rad], with the CoM this far ahead of its sole centre [m], goes
+            on its toe edge (:class:`~wbl_mujoco.control.heel_off.HeelOffRule`; margin 0: off).
     """
 
     com_weight: float = 10.0
@@ -78,3 +81,5 @@ class ControllerGains:
     qp_max_iter: int = 50
     qp_max_iter_in: int = 30
     qp_relax_fallback: bool = True
+    heel_off_margin: float = 0.05
+    heel_off_lead: float = 0.10

@@ -38,6 +38,7 @@ from wbl_mujoco.robot.model import (
     ROOT_BODY,
     SIDES,
     SOLE_SITES,
+    TOE_SITES,
     TORSO_BODY,
     humanoid_xml,
 )
@@ -115,6 +116,11 @@ def ik_model(obstacles: Sequence[BoxObstacle] = ()) -> mujoco.MjModel:
         raise WblError(f"IK model with obstacles does not compile: {err}") from err
 
 
+TOE_PITCH_COST = 0.5
+"""mink cost of a heel-off foot's pitch about its toe edge, toward level (the foot task's
+costs are 10): the heel rises as far as the CoM task needs."""
+
+
 class ReferenceIK:
     """mink IK on the humanoid alone (plus optional static obstacles, which add no dof).
 
@@ -165,6 +171,14 @@ class ReferenceIK:
         self.foot_tasks = [
             mink.FrameTask(site, "site", position_cost=foot_cost, orientation_cost=foot_cost)
             for site in SOLE_SITES
+        ]
+        # a heel-off foot: its toe edge held; the pitch about the edge (the site's y axis)
+        # only weakly held level, so the heel rises as far as the CoM task needs (with no cost
+        # it rose until the foot stood on its toes, sole centre 0.12 m up)
+        self.toe_tasks = [
+            mink.FrameTask(site, "site", position_cost=foot_cost,
+                           orientation_cost=(foot_cost, TOE_PITCH_COST, foot_cost))
+            for site in TOE_SITES
         ]
         self.hand_tasks = [
             mink.FrameTask(site, "site", position_cost=hand_cost, orientation_cost=0.0)
@@ -258,6 +272,11 @@ class ReferenceIK:
     def _se3(self, position: np.ndarray, rotation: np.ndarray) -> mink.SE3:
         return mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
 
+    def sole_rotation(self, side: int) -> np.ndarray:
+        """Orientation (3, 3) of sole ``side`` in the IK's own configuration (world frame)."""
+        pose = self.configuration.get_transform_frame_to_world(SOLE_SITES[side], "site")
+        return pose.rotation().as_matrix()
+
     def set_foot_pose(self, side: int, position: np.ndarray, rotation: np.ndarray) -> None:
         """Target of sole ``side`` (0 left, 1 right)."""
         self.foot_tasks[side].set_target(self._se3(position, rotation))
@@ -268,6 +287,8 @@ class ReferenceIK:
         foot_poses: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
         torso_rotation: np.ndarray,
         dt: float,
+        toe_poses: tuple[tuple[np.ndarray, np.ndarray] | None,
+                         tuple[np.ndarray, np.ndarray] | None] = (None, None),
     ) -> JointReference:
         """One IK step of length ``dt`` [s] toward ``refs``.
 
@@ -276,6 +297,8 @@ class ReferenceIK:
             foot_poses: per side (position, rotation) used for feet whose reference is None.
             torso_rotation: torso orientation target (3, 3).
             dt: integration step [s].
+            toe_poses: per side the toe-site pose of a heel-off stance foot (its toe edge held,
+                the pitch free; :mod:`~wbl_mujoco.control.heel_off`), None for a flat foot.
 
         Returns:
             The joint reference (Pinocchio layout). A failing IK solve (mink/qpsolvers error)
@@ -286,12 +309,16 @@ class ReferenceIK:
         self.com_task.set_target(refs.com.position)
         tasks: list = [self.com_task, self.torso_task, self.posture_task]
         for side in range(len(SIDES)):
-            foot = refs.feet[side]
-            pos, rot = (
-                (foot.position, foot.rotation) if foot is not None else foot_poses[side]
-            )
-            self.foot_tasks[side].set_target(self._se3(pos, rot))
-            tasks.append(self.foot_tasks[side])
+            foot, toe = refs.feet[side], toe_poses[side]
+            if foot is None and toe is not None:
+                self.toe_tasks[side].set_target(self._se3(*toe))
+                tasks.append(self.toe_tasks[side])
+            else:
+                pos, rot = (
+                    (foot.position, foot.rotation) if foot is not None else foot_poses[side]
+                )
+                self.foot_tasks[side].set_target(self._se3(pos, rot))
+                tasks.append(self.foot_tasks[side])
             hand = refs.hands[side]
             if hand is not None:
                 self.hand_tasks[side].set_target(self._se3(hand.position, hand.rotation))

@@ -111,7 +111,10 @@ class SupportSet:
     contacts of one of two kinds, per hand in ``hand_normals``: None, a grasp (bilateral, a
     handle held in the hand: PM); a unit normal n (world frame), a push on a surface
     (unilateral: a friction pyramid about n and a normal force >= 0; MMCM on a rail top,
-    n = +z).
+    n = +z). A foot in ``heel_off`` rests on its toe edge only (:class:`~wbl_mujoco.control.
+    contact.ToeContact`: two corners, pitch about the edge free); the controller sets it for a
+    trailing stance foot at its dorsiflexion limit (:class:`~wbl_mujoco.control.heel_off.
+    HeelOffRule`), the planner's contact set does not.
     """
 
     left_foot: bool = True
@@ -119,6 +122,7 @@ class SupportSet:
     left_hand: bool = False
     right_hand: bool = False
     hand_normals: tuple[Normal | None, Normal | None] = (None, None)
+    heel_off: tuple[bool, bool] = (False, False)
 
     @property
     def feet(self) -> tuple[bool, bool]:
@@ -144,6 +148,9 @@ class SupportSet:
             raise WblError("SupportSet: at least one contact must be active (no flight phases)")
         if len(self.hand_normals) != len(SIDES):
             raise WblError("SupportSet: hand_normals is a (left, right) pair")
+        if len(self.heel_off) != len(SIDES) or any(
+                h and not f for h, f in zip(self.heel_off, self.feet, strict=True)):
+            raise WblError("SupportSet: heel_off is a (left, right) pair of supporting feet")
         for n in self.hand_normals:
             if n is not None and (len(n) != 3 or not np.all(np.isfinite(n))
                                   or abs(float(np.linalg.norm(n)) - 1.0) > 1e-6):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from wbl_mujoco.robot.model import SIDES
+from wbl_mujoco.robot.model import SIDES, TOE_SITES
 from wbl_mujoco.robot.robot_index import RobotIndex
 
 
@@ -26,4 +26,19 @@ def sole_corners(model: mujoco.MjModel, index: RobotIndex) -> tuple[np.ndarray, 
             p[2] -= model.geom_size[geom][0]
             rows.append(p)
         out.append(np.array(rows))
+    return out[0], out[1]
+
+
+def toe_corners(model: mujoco.MjModel, index: RobotIndex) -> tuple[np.ndarray, np.ndarray]:
+    """Per side the (2, 3) front corners (largest sole-frame x) in the toe frame [m]: the
+    contact points of a heel-off foot. The toe site shares the sole site's axes."""
+    out = []
+    for side, corners in enumerate(sole_corners(model, index)):
+        sole = index.sole_sites[side]
+        toe = model.site(index.prefix + TOE_SITES[side]).id
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.site_quat[sole])
+        offset = rot.reshape(3, 3).T @ (model.site_pos[toe] - model.site_pos[sole])
+        front = corners[np.argsort(corners[:, 0])[-2:]]
+        out.append(front - offset)
     return out[0], out[1]

@@ -42,6 +42,24 @@ relaunch); the plans of the scenarios put it at 0.21 m at most, a fast step into
 stop right after a launch at 0.33 m (see :func:`build_limbs`, ``entry``)."""
 
 
+BRACE_RELEASE = 0.75
+"""A huge drop's brace (``*_af``) holds the rail over this fraction of its MMCM step's curve,
+then the stance foot carries the rest alone (the MMCM law is the pendulum over that foot, the
+hand only shares the load). Its point lies just ahead of the stance foot on that foot's rail
+(:data:`BRACE_OFFSETS`): by the end of the step the CoM has passed it, and a hand held to the
+switch folds the arm onto the rail (measured: elbow at -2.59 of -2.6 rad, the forearm on the
+rail 0.03 s before the switch)."""
+
+BRACE_OFFSETS = (0.05, 0.2, 0.35)
+"""Brace points tried for ``*_af`` [m], ahead of the stance foothold, in this order. The
+nearest first: at the step's start the CoM is about 0.3 m behind the foothold, and a point
+0.35 m ahead (on the lower tread's rail) lay out of reach: the torso pitched 25 deg forward
+and the hand slid off the rail."""
+
+PUSH_OFFSETS = (-0.15, 0.0, 0.15)
+"""Push points tried for ``*_ah`` (a huge rise) [m], relative to the stance foothold."""
+
+
 def _side(foot: int) -> float:
     return 1.0 if foot == 0 else -1.0
 
@@ -243,7 +261,10 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
         st = sag.times[k]
         if cmd.p is Mode.MMCM:
             first = pick(stance_foot(k), st.t_curve)
-            offsets = (-0.15, 0.0, 0.15) if cmd.s is SysAction.LH_AH else (0.35, 0.2, 0.05)
+            offsets = PUSH_OFFSETS if cmd.s is SysAction.LH_AH else BRACE_OFFSETS
+            t_rel = st.t_out
+            if cmd.s is SysAction.LH_AF:
+                t_rel = st.t_curve + BRACE_RELEASE * (st.t_out - st.t_curve)
             best: tuple | PlanError | None = None
             for h, dx in [(h, dx) for h in (first, 1 - first) for dx in offsets]:
                 xh = lay.X[k] + dx
@@ -254,7 +275,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
                     continue
                 pt = (xh, _side(h) * p.rail_y, under[0].height + p.rail_height)
                 try:
-                    rows = mmcm_forces(draft, st, P[k], pt, vert[k][2], p)
+                    rows = mmcm_forces(draft, st, P[k], pt, vert[k][2], p, t_rel)
                 except PlanError as exc:
                     best = best or exc
                     continue
@@ -264,8 +285,8 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
                 raise PlanError(f"step {k} (MMCM): {best or 'no side-rail point within reach'}")
             h, pt, rows = best
             forces[k] = [(t, h, f) for t, f in rows]
-            events.append((h, st.t_curve, st.t_out, pt, p.reach_s))
-            free_at[h] = st.t_out
+            events.append((h, st.t_curve, t_rel, pt, p.reach_s))
+            free_at[h] = t_rel
     hands, hand_contacts = hand_timelines(events, sag.t_end)
     contacts += hand_contacts
 

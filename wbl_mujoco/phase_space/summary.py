@@ -43,14 +43,18 @@ def summaries(commands, lay, sag, P) -> list[PlannedStep]:
     return out
 
 
-def mmcm_forces(plan: Plan, st, foot, hand, a_z: float, p) -> list[tuple]:
-    """Contact forces of an MMCM step at 5 instants; PlanError if outside the cones."""
+def mmcm_forces(plan: Plan, st, foot, hand, a_z: float, p, t_release: float | None = None
+                ) -> list[tuple]:
+    """Contact forces of an MMCM step at 5 instants of its hand contact (the step's curve,
+    up to ``t_release`` [s] when the hand leaves before the switch); PlanError if outside the
+    cones."""
     m = MMCM()
     m.set_contacts(foot, hand, p.mass, p.mu)
     m.set_vertical_acceleration(a_z)
     rows = []
     for i in range(5):
-        t = st.t_curve + (st.t_out - st.t_curve) * (1e-3 + 0.998 * i / 4.0)
+        t_end = st.t_out if t_release is None else t_release
+        t = st.t_curve + (t_end - st.t_curve) * (1e-3 + 0.998 * i / 4.0)
         com, _, acc = plan.com(t)
         rows.append((t, m.contact_forces(com, acc[0], acc[1])))
     return rows

@@ -71,6 +71,9 @@ NV: Final = 6 + NUM_JOINTS
 FOOT_BODIES: Final = ("left_foot", "right_foot")
 SOLE_SITES: Final = ("left_sole", "right_sole")
 """Sites at the centre of each sole, on the sole plane, z axis normal to the sole."""
+TOE_SITES: Final = ("left_toe", "right_toe")
+"""Sites at the middle of each sole's toe edge (the line through the two front corner
+contacts), axes those of the sole site: the hinge of a heel-off stance foot."""
 HAND_BODIES: Final = ("left_hand", "right_hand")
 GRASP_SITES: Final = ("left_grasp", "right_grasp")
 """Sites at the palm centre of each hand (where a handle ``connect`` equality attaches)."""

@@ -29,6 +29,7 @@ from wbl_mujoco.robot.model import (
     NV,
     ROOT_JOINT,
     SOLE_SITES,
+    TOE_SITES,
     TORSO_BODY,
     humanoid_xml,
 )
@@ -42,6 +43,7 @@ class PinocchioRobot:
         model: the kinematic/dynamic model (nq = 29, nv = 28); ``model.armature`` holds the
             MJCF joint armature, so ``pin.crba`` matches MuJoCo's ``mj_fullM``.
         sole_frames: frame ids of ``left_sole``, ``right_sole`` (sole centres, on the sole).
+        toe_frames: frame ids of ``left_toe``, ``right_toe`` (toe-edge middles, on the sole).
         grasp_frames: frame ids of ``left_grasp``, ``right_grasp`` (palm centres).
         hand_frames: body-frame ids of ``left_hand``, ``right_hand``.
         torso_frame: body-frame id of ``torso``.
@@ -50,6 +52,7 @@ class PinocchioRobot:
 
     model: pin.Model
     sole_frames: tuple[int, int]
+    toe_frames: tuple[int, int]
     grasp_frames: tuple[int, int]
     hand_frames: tuple[int, int]
     torso_frame: int
@@ -110,6 +113,7 @@ def build_pinocchio_model(path: str | Path | None = None) -> PinocchioRobot:
     return PinocchioRobot(
         model=model,
         sole_frames=(frame_id(model, SOLE_SITES[0]), frame_id(model, SOLE_SITES[1])),
+        toe_frames=(frame_id(model, TOE_SITES[0]), frame_id(model, TOE_SITES[1])),
         grasp_frames=(frame_id(model, GRASP_SITES[0]), frame_id(model, GRASP_SITES[1])),
         hand_frames=(frame_id(model, HAND_BODIES[0]), frame_id(model, HAND_BODIES[1])),
         torso_frame=frame_id(model, TORSO_BODY),
