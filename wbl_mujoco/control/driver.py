@@ -107,7 +107,8 @@ heel (:meth:`ScenarioDriver._heel_off_feet`)."""
 WALK_COM_HEIGHT = 0.73
 """Nominal CoM height [m] of the walking plans (the planner's default is 0.88), from the leg's
 reach. The hip is about 0.077 m below the CoM; the leg reaches 0.86 m from hip to sole (thigh
-0.40, shank 0.40, ankle 0.06), soles flat (no toe-off). The tightest pose of a 0.6 m step plan
+0.40, shank 0.40, ankle 0.06), soles flat (a heel-off only on steps down, see
+:data:`HEEL_OFF_DROP`). The tightest pose of a 0.6 m step plan
 is the final stop: the CoM comes to rest over the front foot (0.05 m behind its centre) while
 the rear foot is still 0.55 m behind; that needs a hip height h with sqrt(0.55² + h²) <= 0.86,
 h <= 0.66 m, a CoM at most about 0.74 m. Measured: at 0.88 the trailing knee straightens
