@@ -29,7 +29,8 @@ import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from wbl_mujoco.control.driver import WALK_COM_HEIGHT, ScenarioDriver  # noqa: E402
+from wbl_mujoco.control.driver import ScenarioDriver  # noqa: E402
+from wbl_mujoco.control.walk_tuning import WALK_COM_HEIGHT  # noqa: E402
 from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps  # noqa: E402
 from wbl_mujoco.run.closed_loop import run_scenario  # noqa: E402
 from wbl_mujoco.world.parse import load_scenario  # noqa: E402

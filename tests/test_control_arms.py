@@ -24,9 +24,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from wbl_mujoco.control.driver import ARM_POSTURE_WEIGHTS, ScenarioDriver, scene_obstacles
+from wbl_mujoco.control.driver import ScenarioDriver, scene_obstacles
 from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
 from wbl_mujoco.control.references import CoMReference, FrameReference, TaskReferences
+from wbl_mujoco.control.walk_tuning import ARM_POSTURE_WEIGHTS
 from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
 from wbl_mujoco.robot.model import ARM_JOINTS, JOINT_NAMES, SIDES, SOLE_SITES
 from wbl_mujoco.world.parse import load_scenario

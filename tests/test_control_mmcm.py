@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 from wbl_mujoco.control.contact import PointContact
-from wbl_mujoco.control.driver import DriveResult, ScenarioDriver, scene_obstacles
+from wbl_mujoco.control.drive_result import DriveResult
+from wbl_mujoco.control.driver import ScenarioDriver, scene_obstacles
 from wbl_mujoco.control.hand_push import HandBox, HandPushGate, PushContact, push_contacts
 from wbl_mujoco.control.references import FrameReference, SupportSet
 from wbl_mujoco.exceptions import WblError

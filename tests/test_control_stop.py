@@ -33,13 +33,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from wbl_mujoco.control.driver import (
-    STOP_COM_HEIGHT,
-    WALK_COM_HEIGHT,
-    DriveResult,
-    ScenarioDriver,
-)
+from wbl_mujoco.control.drive_result import DriveResult
+from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.control.feedback import StopPosture, TouchdownGate
+from wbl_mujoco.control.walk_tuning import STOP_COM_HEIGHT, WALK_COM_HEIGHT
 from wbl_mujoco.monitor.relation import CONTACT_TOLERANCE
 from wbl_mujoco.phase_space import (
     KeyframeGrid,

@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbl_mujoco.control.driver import DriveResult, ScenarioDriver
+from wbl_mujoco.control.drive_result import DriveResult
+from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.control.feedback import (
     RealTimeClock,
     StopPosture,

@@ -45,13 +45,18 @@ import dataclasses
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import Protocol
 
 import mujoco
 import numpy as np
 
 from wbl_mujoco.control.controller import ControlInfo, WholeBodyController
+from wbl_mujoco.control.drive_result import (
+    DriveResult,
+    Replan,
+    StepHook,
+    StepRecord,
+    TickHook,
+)
 from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.grasp import GraspManager, grasp_model
@@ -62,7 +67,6 @@ from wbl_mujoco.control.pm_swing import (
     TOUCH_AFTER,
     PendulumSwing,
     SwingTargets,
-    SwingTimes,
 )
 from wbl_mujoco.control.references import (
     CoMReference,
@@ -71,6 +75,26 @@ from wbl_mujoco.control.references import (
     TaskReferences,
 )
 from wbl_mujoco.control.step_plan import min_jerk
+from wbl_mujoco.control.walk_tuning import (
+    ARM_POSTURE_WEIGHTS,
+    BLEND_S,
+    HEEL_OFF_DROP,
+    PUSH_HAND_WEIGHT,
+    PUSH_TORSO_LEAD,
+    PUSH_TORSO_TAIL,
+    PUSH_TORSO_WEIGHT,
+    SETTLE_S,
+    STOP_COM_HEIGHT,
+    STOP_PELVIS_GAINS,
+    SWING_HAND,
+    SWING_MAX_S,
+    SWING_TIMES,
+    WALK_COM_HEIGHT,
+    WALK_GAINS,
+    YAW_IK_COST,
+    YAW_JOINTS,
+    YAW_POSTURE_WEIGHT,
+)
 from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader, ContactState
 from wbl_mujoco.monitor.physical import ContactMonitor, FallMonitor, GoalMonitor
@@ -99,264 +123,6 @@ from wbl_mujoco.world.sensing import SensedStep, TerrainSensor
 SWITCH_WINDOW = 0.06
 """Half width [s] (plan time) of the window around a planned contact switch in which the
 contact set is not judged (a touchdown or lift-off takes a few ticks)."""
-
-HEEL_OFF_DROP = 0.02
-"""[m] A step whose landing lies this much below its foothold lets the stance foot lift its
-heel (:meth:`ScenarioDriver._heel_off_feet`)."""
-
-WALK_COM_HEIGHT = 0.73
-"""Nominal CoM height [m] of the walking plans (the planner's default is 0.88), from the leg's
-reach. The hip is about 0.077 m below the CoM; the leg reaches 0.86 m from hip to sole (thigh
-0.40, shank 0.40, ankle 0.06), soles flat (a heel-off only on steps down, see
-:data:`HEEL_OFF_DROP`). The tightest pose of a 0.6 m step plan
-is the final stop: the CoM comes to rest over the front foot (0.05 m behind its centre) while
-the rear foot is still 0.55 m behind; that needs a hip height h with sqrt(0.55² + h²) <= 0.86,
-h <= 0.66 m, a CoM at most about 0.74 m. Measured: at 0.88 the trailing knee straightens
-during walking and the robot falls after 2-5 steps; at 0.80 all steps walk but in the stop the
-rear knee is straight (ankle at -0.62 rad), the torso tips 20 deg, an arm hits the handrail
-and the robot falls; at 0.73 the whole plan, stop included, walks (the robot then tips over
-backwards in the final hold with the knees at 1.35 rad, which :class:`StopPosture` (the CoM
-rising to :data:`STOP_COM_HEIGHT` in the closing swing) and the firm pelvis task of the stop
-(:data:`STOP_PELVIS_GAINS`) remove). At 0.76 flat_walk's arm touches the rail in the stop
-before the closing swing (with the -0.9 rad ankle range of the time).
-
-This crouch needs ankle dorsiflexion: with the hip under the CoM and the sole flat, a stance
-leg with the CoM dx ahead of its sole has its shank inclined by atan(dx / z) + acos(L / 0.8)
-(z = 0.73 - 0.077 - 0.05 m hip over ankle, L = sqrt(dx² + z²)): 0.73 rad at dx = 0, 0.89 at
-0.1 m, 1.02 at the launch's lift-off (0.23 m) and 1.05 at a 0.6 m step's switch (0.28 m);
-the stop's rear foot (0.55 m behind) needs 0.95 even at a 0.69 m CoM. With the old -0.9 rad
-ankle range the QP met the CoM reference by pitching the pelvis 45-50 deg forward (waist at its
--0.4 rad limit, torso 20-27 deg: flat_walk walked at 27 of the 30 deg tilt bar, stairs_moderate
-tipped in step 1). models/humanoid.xml now allows -1.2 rad (measured: -1.0 and -1.1 still
-tip in steps 1-3 or leave step-1 apex at 0.73-0.77 m/s; with -1.2 the pelvis pitch stays at
-10-25 deg, the torso at 4-11 deg). The stance ankle still touches -1.2 rad in late stance
-(100-300 ms per step on flat_walk, up to 470 ms on the 0.7 m descending steps); 0.75 walks
-stairs_moderate but tips flat_walk in step 2, 0.77 lets an arm touch the rail in the stop."""
-
-WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_weight=30.0,
-                             torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
-                             pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
-                             ik_obstacle_margin=0.05, qp_relax_fallback=False)
-"""Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
-CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
-up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10
-keeps the torso upright (with torso 2 it is the balance reserve and tips in the stop). The soft
-pelvis task (weight 3, kp 10, kd 10, level with the torso's heading) restrains the pelvis
-pitch that the dominant CoM task otherwise uses freely; a level pelvis with kp 100 (weight 5
-or 20) falls in steps 0-1. The joint-limit horizon 0.1 s (instead of 0.05) softens the
-joint-limit braking (with 0.05 or 0.07 s ProxSuite declared some QPs at the ankle limit primal
-infeasible in some runs).
-
-Issue #5 (stairs_moderate, with the -1.2 rad ankle of :data:`WALK_COM_HEIGHT` and the
-touchdown gate's 0.5 m/s descent): the measured step-1 apex exceeds the plan's 0.6 m/s
-because the CoP (at the stance toe) is spent on the angular momentum of the swing leg (on
-stairs it lifts up to 0.21 m) instead of braking the CoM. The swing foot is the
-subordinate task: foot weight 30 (instead of 100) lets the CoM win that trade, and CoM kp 150,
-kd 70 (instead of 100, 60) hold the CoM on the plan. Measured on stairs_moderate, step-1 apex /
-worst apex / CoM RMS: foot 100, kd 60 0.706-0.75 m/s (outside its cell); foot 100, kd 70
-0.680-0.706 / 0.706 / 1.7 cm; foot 50 0.676 / 0.676 / 1.30 cm; foot 30 0.664 / 0.664 / 1.14
-cm; foot 30, kp 150 0.658 / 0.658 / 0.89 cm (flat_walk: 0.640 / 0.640 / 0.74 cm). The
-reference IK's pelvis task (cost 5, level with the torso's heading; 0 before) lowers the
-step-1 apex by 0.02 m/s and the CoM RMS by 1 mm. Its hands and forearms keep 0.05 m from the
-treads and handrails (instead of 0.02): at 0.02 the forearm on the stance side brushed the
-rail in the stop's rest pose in some runs (measured sim clearance 1.9-2.2 cm there)."""
-
-YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
-YAW_POSTURE_WEIGHT = 50.0
-"""QP posture weight of :data:`YAW_JOINTS`: the pelvis yaw (both hip yaws and the waist yaw
-turning together, torso and feet fixed) is a null-space motion that a dominant CoM task uses
-freely (measured: pelvis yaw swinging by +/-40 deg, an arm then hits the handrail)."""
-YAW_IK_COST = 5.0
-"""mink posture cost of :data:`YAW_JOINTS` in the reference IK (default 0.1), for the same
-null space: without it the IK reference itself drifts to the hip-yaw limits on long steps."""
-
-ARM_POSTURE_WEIGHTS = {"shoulder_roll": 10.0, "shoulder_yaw": 10.0}
-"""QP posture weight of the arms' out-of-plane joints (both arms), instead of the walking
-posture weight (``gains.posture_weight`` 0.05): a free arm tracks the reference IK's shoulder
-roll and yaw (its hand at the planner's free-hand offset, which the IK keeps clear of the rails
-and posts by its obstacle margin) instead of serving the dominant CoM task (weight 1000) as a
-balance mass that swings out sideways. The sagittal joints (shoulder pitch, elbow) keep the
-walking weight: with the shoulder roll and yaw held their swing stays in the arm's sagittal
-plane, clear of the rails, and still balances the legs.
-
-Measured on human_appears (``wbl run``; the automaton stops on tread 2), before -> after: with
-0.05 on every arm joint the right arm swings out and forward in the stop (right shoulder roll
--0.27 to +0.26 rad; the right hand up to 0.36 m right of the CoM and 0.35 m ahead of its
-reference), the forearm touches the rail at 2.40 s and the hand at 2.72 s; with these weights
-see tests/test_control_arms.py. Alternatives measured: 3 or 10 on all four arm joints keeps
-the arms off the rails, but the closing swing of the stop, no longer balanced by the arms,
-lands the foot at 0.20 m with 0.10-0.13 s of bouncing (contact_set mismatch); 10 on roll, yaw
-and elbow with 0.5 on the pitch passes human_appears, but stairs_moderate (intended steps) has
-one primal-infeasible QP in 3 of 3 runs (waist pitch at -0.39 of -0.4 rad, stance ankle at
--1.19 of -1.2), and with 0.05 on the pitch human_flat (intended steps) 6-8 in step 4 (the
-stance ankle rolling at 9 rad/s; 1 with 3 on roll, yaw and elbow, 0 with the elbow at 0.05);
-1 on roll, yaw and elbow passes human_appears with the right hand 1 mm from the rail."""
-
-STOP_COM_HEIGHT = 0.80
-"""CoM height [m] above the stance sole the final stop rises to during the closing swing
-(:class:`~wbl_mujoco.control.feedback.StopPosture`); None in :class:`ScenarioDriver` keeps
-the plan's walking height."""
-
-STOP_PELVIS_GAINS = (20.0, 100.0, 20.0)
-"""QP weight, kp [1/s²], kd [1/s] of the pelvis orientation task (level, the torso's heading)
-from the closing swing of the final stop on, firmer than the walking one
-(:data:`WALK_GAINS`). Without a pelvis task the pelvis pitch is a null-space motion of the
-CoM and torso tasks that runs away in the stop (measured on flat_walk: pelvis from +22 deg to
--70 deg in the 0.75 s closing swing, the waist pitch at 1.1 rad keeping the torso upright; the
-robot then tips over backwards 80 ms after the plan's end). Walking with these gains falls in
-steps 0-1."""
-
-PUSH_HAND_WEIGHT = 300.0
-"""QP weight of a hand's position task around a planned push (its approach, its wait for the
-touch, its departure; :class:`~wbl_mujoco.control.hand_push.HandPushGate`), instead of the
-free hand's ``gains.hand_weight``: with the free hand's weight the dominant CoM task swings the
-arm as a balance mass and the hand ends 0.3 m from the rail point (measured on stairs_huge)."""
-
-PUSH_TORSO_WEIGHT = 100.0
-"""QP weight of the torso orientation task from :data:`PUSH_TORSO_LEAD` before a planned push
-to :data:`PUSH_TORSO_TAIL` after it (the walking weight elsewhere, :data:`WALK_GAINS`). The
-arm's reach and push react on the torso: on stairs_huge with the walking weight 10 the torso
-tilts 27 deg in step 0 and the robot falls in step 1 (1.45 s); with 100 from 0.1 s before to
-0.4 s after each push it stays under 8 deg through step 2 and falls in step 3 (3.36 s). The
-result is sensitive: 50 or 200, or a lead of 0.2-0.4 s, fall in steps 1-3 (0.4 s also puts
-step 0's length at 0.527 m, outside its cell)."""
-
-PUSH_TORSO_LEAD = 0.1
-"""How long [s] before a planned push the torso task turns firm (:data:`PUSH_TORSO_WEIGHT`)."""
-
-PUSH_TORSO_TAIL = 0.4
-"""How long [s] after a planned push the torso task stays firm."""
-
-SETTLE_S = 1.0
-"""Simulated time [s] the robot holds the plan's final reference after its end before the
-run's end is judged (a robot tipping over at the end falls within it)."""
-
-TickHook = Callable[[mujoco.MjData, float], None]
-"""Called after every physics step with (data, plan time τ [s])."""
-
-BLEND_S = 0.3
-"""Duration [s] over which the references pass from the old plan to a new one after a replan
-(min-jerk weights): the plans agree on the past but a changed step ahead also reshapes the
-current step's tail (the contact switch into it), so the new plan's present may differ by
-centimetres."""
-
-
-SWING_TIMES = SwingTimes(reach=1.5)
-"""Phase durations of a PM step; the reach starts with the arm down beside the hip (1.2 m to
-the handle), not next to the handle as in the swing set up on its own."""
-
-SWING_HAND = 1
-"""The hand that grasps the ceiling handle (right)."""
-
-SWING_MAX_S = 12.0
-"""Longest a PM step may run [s] (the reach, hang, landing and rest take about 6 s)."""
-
-
-@dataclass(frozen=True)
-class Replan:
-    """New step commands from the current step on (the executive's answer to what it sensed).
-
-    Attributes:
-        commands: all commands 0..K-1; those before the current step are unchanged.
-        waits: SLM step k -> wait at rest [s] (see :func:`~wbl_mujoco.phase_space.plan_steps`).
-        reason: one line for the log.
-    """
-
-    commands: tuple[StepCommand, ...]
-    waits: dict[int, float]
-    reason: str
-
-
-class StepHook(Protocol):
-    """Consulted every control tick before the references are sampled."""
-
-    def update(self, k: int, data: mujoco.MjData, tau: float, plan: Plan,
-               k0: int = 0) -> Replan | None:
-        """k: the (global) step at plan time τ [s] of ``plan``, the current walk's plan, whose
-        step 0 is global step ``k0``; a :class:`Replan` replaces the plan."""
-        ...
-
-
-@dataclass(frozen=True)
-class StepRecord:
-    """One step as walked.
-
-    Attributes:
-        measurement: what the relation monitor judged.
-        stance_sole: (3,) stance sole position at the step's start [m].
-        landing_sole: (3,) swing sole position at its touchdown [m] (NaN if not reached).
-        planned_apex_velocity, planned_step_length: the plan's values [m/s], [m].
-        to_tread: the tread the swing foot should land on.
-    """
-
-    measurement: StepMeasurement
-    stance_sole: tuple[float, float, float]
-    landing_sole: tuple[float, float, float]
-    planned_apex_velocity: float
-    planned_step_length: float
-    to_tread: int
-
-
-@dataclass(frozen=True)
-class DriveResult:
-    """What a run measured.
-
-    Attributes:
-        scenario: scenario name.
-        steps: per walked step its record (fewer than planned when the robot fell).
-        violations: all monitor violations (physical, relation, goal), in time order.
-        com_rms: RMS of ‖c − c_ref(τ)‖ over the run [m].
-        com_max: largest ‖c − c_ref(τ)‖ [m].
-        qp_failures, ik_failures: fallbacks used by the QP and the IK layer.
-        sim_s: simulated time [s]; wall_s: wall-clock time of the loop [s].
-        plan_t_end: the plan's duration [s]; plan_time: plan clock reached [s].
-        fell: the fall monitor fired.
-    """
-
-    scenario: str
-    steps: tuple[StepRecord, ...]
-    violations: tuple[Violation, ...]
-    com_rms: float
-    com_max: float
-    qp_failures: int
-    ik_failures: int
-    sim_s: float
-    wall_s: float
-    plan_t_end: float
-    plan_time: float
-    fell: bool
-    replans: tuple[tuple[float, str], ...] = ()
-
-    @property
-    def real_time_factor(self) -> float:
-        """Simulated seconds per wall-clock second of the loop."""
-        return self.sim_s / self.wall_s if self.wall_s > 0.0 else math.inf
-
-    def violations_of(self, monitor: str, clause: str | None = None) -> list[Violation]:
-        return [v for v in self.violations
-                if v.monitor == monitor and (clause is None or v.clause == clause)]
-
-    def summary(self) -> str:
-        lines = [
-            f"{self.scenario}: {len(self.steps)} steps, fell={self.fell}, CoM RMS "
-            f"{100 * self.com_rms:.2f} cm (max {100 * self.com_max:.2f}), QP failures "
-            f"{self.qp_failures}, IK failures {self.ik_failures}, RTF "
-            f"{self.real_time_factor:.2f}, plan clock {self.plan_time:.2f}/{self.plan_t_end:.2f}"
-            f" s in {self.sim_s:.2f} s"
-        ]
-        for r in self.steps:
-            m = r.measurement
-            apex = float("nan") if m.apex_velocity is None else m.apex_velocity
-            length = float("nan") if m.step_length is None else m.step_length
-            lines.append(
-                f"  k={m.k} apex {apex:.3f} (plan {r.planned_apex_velocity:.3f}) m/s, length "
-                f"{length:.3f} (plan {r.planned_step_length:.3f}) m, landing "
-                f"({r.landing_sole[0]:.3f}, {r.landing_sole[1]:.3f}, {r.landing_sole[2]:.3f}),"
-                f" contact mismatch {m.contact_mismatch:.3f} s"
-            )
-        lines += [f"  {v}" for v in self.violations]
-        return "\n".join(lines)
-
 
 def _capsule_box(m: mujoco.MjModel, g: int) -> tuple[float, float, float]:
     """Half extents [m] along the world axes of the bounding box of static capsule ``g``

@@ -15,7 +15,6 @@ import numpy as np
 import pinocchio as pin
 
 from wbl_mujoco.control.controller import WholeBodyController
-from wbl_mujoco.control.driver import WALK_GAINS
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.grasp import GraspEvent, GraspManager, grasp_model, side_index
 from wbl_mujoco.control.pm_swing import (
@@ -30,6 +29,7 @@ from wbl_mujoco.control.pm_swing import (
     grasp_com,
 )
 from wbl_mujoco.control.references import CoMReference, FrameReference, TaskReferences
+from wbl_mujoco.control.walk_tuning import WALK_GAINS
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.monitor.base import Violation
 from wbl_mujoco.monitor.contacts import ContactReader

@@ -24,8 +24,10 @@ from typing import Any
 
 import mujoco
 
-from wbl_mujoco.control.driver import WALK_COM_HEIGHT, DriveResult, ScenarioDriver
+from wbl_mujoco.control.drive_result import DriveResult
+from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.control.grasp import grasp_model
+from wbl_mujoco.control.walk_tuning import WALK_COM_HEIGHT
 from wbl_mujoco.exceptions import AssumptionViolated, WblError
 from wbl_mujoco.monitor.base import Kind, Violation
 from wbl_mujoco.monitor.spec_monitor import SpecMonitor

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import mujoco
 
-from wbl_mujoco.control.driver import Replan
+from wbl_mujoco.control.drive_result import Replan
 from wbl_mujoco.phase_space import KeyframeGrid, Plan, PlannerParams, StepCommand
 from wbl_mujoco.run.deciders import Decider
 from wbl_mujoco.run.perception import KeyframeRule, Move, sense_ahead, sensed_move, tread_at
