@@ -61,13 +61,20 @@ def test_unpowered_robot_falls_and_links_touch(scene) -> None:
     fall = FallMonitor(index, scene.scenario.treads, _standing_height(data, index))
     contact = ContactMonitor()
     clauses = set()
+    links = []
     while data.time < 2.0:
         mujoco.mj_step(model, data)  # zero torques: the model is actuated, not held
         cs = reader.read(data)
         clauses |= {v.clause for v in fall.observe(0, data.time, data, cs)}
-        clauses |= {v.clause for v in contact.observe(0, data.time, cs)}
+        new = contact.observe(0, data.time, cs)
+        clauses |= {v.clause for v in new}
+        links += [v for v in new if v.clause == "link"]
     assert "pelvis_height" in clauses
     assert "link" in clauses
+    # the violation names the robot geom and the world geom that touched
+    (v,) = links
+    robot_geom, world_geom = v.values["links"][0]
+    assert robot_geom.startswith("robot/") and f"{robot_geom} on {world_geom}" in v.message
 
 
 def test_robot_dropped_into_the_gap_touches_its_floor(scene) -> None:

@@ -24,9 +24,12 @@ WORLD_KINDS = ("tread", "gap", "human", "rail", "handle", "floor")
 
 @dataclass(frozen=True)
 class ContactState:
-    """The robot-world contacts at one instant: pairs (robot limb or ``other``, world kind)."""
+    """The robot-world contacts at one instant: pairs (robot limb or ``other``, world kind),
+    and for the ``other`` links the pairs (robot geom, world geom) by name (what a violation
+    names)."""
 
     pairs: frozenset[tuple[str, str]]
+    links: frozenset[tuple[str, str]] = frozenset()
 
     @property
     def limbs(self) -> frozenset[str]:
@@ -73,6 +76,7 @@ class ContactReader:
         n = model.ngeom
         self._robot = np.zeros(n, dtype=bool)
         self._label = [""] * n
+        self._name = [model.geom(g).name or f"geom {g}" for g in range(n)]
         limb_of_body: dict[int, str] = {}
         for name, bid in zip(FOOT_BODIES, index.foot_bodies, strict=True):
             limb_of_body[int(bid)] = name
@@ -95,6 +99,7 @@ class ContactReader:
 
     def read(self, data: mujoco.MjData) -> ContactState:
         pairs = set()
+        links = set()
         for i in range(data.ncon):
             g1, g2 = int(data.contact.geom1[i]), int(data.contact.geom2[i])
             r1, r2 = self._robot[g1], self._robot[g2]
@@ -102,4 +107,6 @@ class ContactReader:
                 continue
             limb, world = (g1, g2) if r1 else (g2, g1)
             pairs.add((self._label[limb], self._label[world]))
-        return ContactState(frozenset(pairs))
+            if self._label[limb] == OTHER:
+                links.add((self._name[limb], self._name[world]))
+        return ContactState(frozenset(pairs), frozenset(links))

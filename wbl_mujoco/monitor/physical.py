@@ -94,8 +94,12 @@ class ContactMonitor(_OncePerStep):
                                      {"limbs": limbs}, f"{', '.join(limbs)} touched the {kind}"))
         if OTHER in contacts.limbs and self._once(step, "link"):
             kinds = sorted(b for a, b in contacts.pairs if a == OTHER)
-            out.append(Violation(self.name, "link", Kind.PHYSICAL, step, t, {"world": kinds},
-                                 f"a link other than feet and hands touched {', '.join(kinds)}"))
+            links = sorted(contacts.links)
+            where = (f" ({', '.join(f'{a} on {b}' for a, b in links)})" if links else "")
+            out.append(Violation(self.name, "link", Kind.PHYSICAL, step, t,
+                                 {"world": kinds, "links": [list(p) for p in links]},
+                                 f"a link other than feet and hands touched "
+                                 f"{', '.join(kinds)}{where}"))
         return out
 
 
