@@ -252,7 +252,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
     draft = Plan(steps=[], segments=sag.segments, x_pieces=sag.pieces, y_pieces=yp,
                  z_pieces=zp, path=path, feet=feet, hands=[idle, idle], contacts=[],
                  t_end=sag.t_end)
-    free_at = [0.0, 0.0]
+    free_at = [-math.inf, -math.inf]  # a hand never in contact is free from the start
 
     def pick(pref: int, t_c: float) -> int:
         return pref if free_at[pref] <= t_c - 2 * p.reach_s else 1 - pref
