@@ -11,12 +11,17 @@ lies more than ``lead`` ahead of its sole centre along the sole's x axis,
 
 .. math:: q < q_{min} + \text{margin} \quad\text{and}\quad (c - p_{sole}) \cdot e_x > \text{lead},
 
-goes on its toe edge, when it is the only foot down (in a stop's double support both feet
-carry the CoM; a rear foot on its toes there put an arm on the rail in the final stop of
-``stairs_moderate``), (:class:`~wbl_mujoco.control.contact.ToeContact` in the QP, the toe site's
-pose with free pitch in the reference IK) and stays there until it leaves the support (its
-lift-off); it lands flat again. A foot that carries the CoM (ahead of it or over it) never
-lifts its heel.
+goes on its toe edge (:class:`~wbl_mujoco.control.contact.ToeContact` in the QP, the toe
+site's pose with its pitch weakly held level in the reference IK) and stays there until it
+leaves the support (its lift-off); it lands flat again. A foot that carries the CoM (ahead of
+it or over it) never lifts its heel. The controller applies the rule
+(:meth:`~wbl_mujoco.control.controller.WholeBodyController.allow_heel_off`) only to a foot that
+is the only one down, on a step down that its caller allows:
+
+- in a stop's double support both feet carry the CoM (a rear foot on its toes there put an arm
+  on the rail in the final stop of ``stairs_moderate``);
+- on the level a heel-off 27 ms before the other foot's touchdown cost 7 QP fallbacks in
+  ``human_flat`` (:data:`~wbl_mujoco.control.walk_tuning.HEEL_OFF_DROP`).
 """
 
 from __future__ import annotations
