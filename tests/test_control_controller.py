@@ -137,3 +137,37 @@ def test_phase_from_planner_reference():
     np.testing.assert_allclose(accel.references.feet[1].acceleration, [2.0, 0, 0, 0, 0, 0])
     with pytest.raises(WblError, match="lacks an attribute"):
         phase_from_reference(SimpleNamespace(contacts=(True,) * 4))
+
+
+def test_heel_off_switches_a_lone_allowed_stance_foot_onto_its_toe_edge():
+    """With a rule that any lean satisfies (margin 3 rad, lead 0) the lone stance foot goes on
+    its toe edge only when its caller allows it; it stays there while it stays in the support
+    and lands flat again after leaving it."""
+    from wbl_mujoco.control import RIGHT_SUPPORT, ControllerGains
+    from wbl_mujoco.control.contact import ToeContact
+
+    model = flat_ground_model("robot/")
+    ctl = WholeBodyController(model, gains=ControllerGains(heel_off_margin=3.0,
+                                                           heel_off_lead=0.0))
+    data = mujoco.MjData(model)
+    data.qpos[ctl.index.qpos_slice] = ctl.index.home_qpos(model)
+    data.qpos[model.joint("robot/waist_pitch").qposadr[0]] = 0.4  # the CoM ahead of the soles
+    mujoco.mj_forward(model, data)
+    ctl.reset(data)
+    ctl.set_support(LEFT_SUPPORT)
+    ctl.step(data)
+    assert ctl.support.heel_off == (False, False)  # not allowed
+    ctl.allow_heel_off((True, False))
+    info = ctl.step(data)
+    assert ctl.support.heel_off == (True, False) and ctl.support.feet == (True, False)
+    (foot,) = [c for c in ctl.qp.contacts if c.name == "left_foot"]
+    assert isinstance(foot, ToeContact) and foot.motion_dim == 5
+    assert info.qp.ok
+    ctl.set_support(DOUBLE_SUPPORT)  # the left foot stays down: still on its toes
+    assert ctl.support.heel_off == (True, False)
+    ctl.set_support(RIGHT_SUPPORT)  # lift-off
+    assert ctl.support.heel_off == (False, False)
+    ctl.set_support(DOUBLE_SUPPORT)  # touchdown: flat
+    assert ctl.support.heel_off == (False, False)
+    with pytest.raises(WblError):
+        SupportSet(left_foot=False, right_foot=True, heel_off=(True, False))
