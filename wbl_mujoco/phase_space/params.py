@@ -13,6 +13,10 @@ class PlannerParams:
 
     Attributes:
         com_height: nominal CoM height above the stance foot at the apex (z_apex).
+        drop_com_lift: a huge drop's stance foothold (an MMCM step that lands lower) carries
+            the CoM height path this much higher: the stance knee, 1.6-1.9 rad bent at the
+            walking height, holds the slow drop (q0_2) within its 300 N m only so (measured:
+            without it the QP turned infeasible there, the relaxed solution asking -488 N m).
         hip_width: lateral distance between the feet.
         turn_offset: lateral turn distance c inside the stance foot (None: from the nominal
             keyframe so the feet land at +/- hip_width / 2 on a periodic walk).
@@ -53,6 +57,7 @@ class PlannerParams:
     """
 
     com_height: float = 0.88
+    drop_com_lift: float = 0.05
     hip_width: float = 0.20
     turn_offset: float | None = None
     double_support_s: float = 0.05
@@ -89,5 +94,7 @@ class PlannerParams:
                      "handle_height", "blend_halfwidth", "reach_s", "launch_fraction"):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"PlannerParams.{name} must be > 0, got {getattr(self, name)}")
+        if self.drop_com_lift < 0.0:
+            raise ValueError(f"PlannerParams.drop_com_lift must be >= 0, got {self.drop_com_lift}")
         if self.handle_height <= self.com_height:
             raise ValueError("PlannerParams.handle_height must exceed com_height")

@@ -124,7 +124,10 @@ def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
     for x, _ in sag.knots:
         if not xs or x > xs[-1] + 1e-6:
             xs.append(x)
-    chain = np.asarray(Zt) + p.com_height
+    chain = np.asarray(Zt, dtype=float) + p.com_height
+    for k, mode in enumerate(lay.modes):  # huge drops: the CoM higher over the upper foot
+        if mode is Mode.MMCM and k + 1 < len(Zt) and Zt[k + 1] < Zt[k]:
+            chain[k] += p.drop_com_lift
     zs = list(np.interp(xs, lay.X, chain))
     ws = [p.blend_halfwidth] * len(xs)
     vert: dict[int, tuple[float, float, float]] = {}
