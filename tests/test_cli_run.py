@@ -244,3 +244,27 @@ def test_bench_totals_and_table() -> None:
     assert t["greedy"]["guarantee_violations"] == 2 and t["greedy"]["median_rtf"] is None
     text = format_table(rows)
     assert "automaton  1/2 passed (50 %)" in text and "spec" in text
+
+
+def test_a_broken_assumption_mid_run_is_reported_not_raised(tmp_path, monkeypatch) -> None:
+    """A move no transition of the automaton answers (the driver's hook raises
+    AssumptionViolated) ends the run with an assumption violation naming the clause, and the
+    report and the MCAP log are still written (bench draw random_50#5 crashed on this path)."""
+    from wbl_mujoco.control.driver import ScenarioDriver
+    from wbl_mujoco.exceptions import AssumptionViolated
+    from wbl_mujoco.monitor.base import Kind
+    from wbl_mujoco.run.closed_loop import run_scenario
+    from wbl_mujoco.world.parse import load_scenario
+
+    def run(self, *args, **kwargs):
+        raise AssumptionViolated("inputs e=sc after e=sc break environment assumption S0",
+                                 clause="S0")
+
+    monkeypatch.setattr(ScenarioDriver, "run", run)
+    mcap = tmp_path / "a.mcap"
+    report = run_scenario(load_scenario(GATE / "flat.toml"), "automaton", mcap=mcap)
+    (v,) = [v for v in report.violations if v.kind is Kind.ASSUMPTION]
+    assert v.monitor == "spec" and v.clause == "S0" and "S0" in v.message
+    assert not report.passed and report.exit_code == 1
+    assert json.dumps(report.to_json())
+    assert read_log(mcap) is not None

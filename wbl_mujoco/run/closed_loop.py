@@ -391,7 +391,7 @@ def run_scenario(
                 result = driver.run(on_tick=on_tick)
             except AssumptionViolated as exc:
                 k = len(executive.decisions) if executive is not None else 0
-                extra.append(Violation("spec", ",".join(exc.clauses) or "env", Kind.ASSUMPTION,
+                extra.append(Violation("spec", exc.clause or "env", Kind.ASSUMPTION,
                                        k, float(driver.data.time), {}, str(exc)))
             except PlanError as exc:
                 extra.append(Violation("planner", "plan", Kind.RELATION,
