@@ -206,7 +206,9 @@ def test_joint_limit_braking_is_softened_before_relaxing(setup, monkeypatch):
     """Arms 3 cm past their upper limits with 3 N m arm torques: braking back within a 0.02 s
     horizon needs more torque than the arms have, a 2x or 4x longer horizon does not. The
     cascade keeps every constraint and lengthens the horizon (``softened``), no failure; with
-    the retry disabled the same problem is a failure (the relaxed fallback)."""
+    that retry disabled it drops the joint-limit box and keeps the torque bounds
+    (``unboxed``), no failure; with both disabled the same problem is a failure (the relaxed
+    fallback)."""
     from wbl_mujoco.control import wbqp
     from wbl_mujoco.control.joint_limits import joint_acceleration_bounds
     from wbl_mujoco.robot.model import JOINT_NAMES
@@ -232,5 +234,11 @@ def test_joint_limit_braking_is_softened_before_relaxing(setup, monkeypatch):
                                        qp.max_joint_acc)
     assert np.all(res.dv[6:][arms] <= hi[arms] + 1e-3)  # and the (gentler) braking
     monkeypatch.setattr(wbqp, "_SOFTEN_FACTORS", ())
+    unboxed = make()
+    res = unboxed.solve(kin, _tasks(robot, kin))
+    assert res.ok and res.fallback == "no joint-limit box"
+    assert unboxed.unboxed == 1 and unboxed.failures == 0
+    assert np.all(np.abs(res.tau[arms]) <= 3.0 + 1e-3)  # the torque limits still hold
+    monkeypatch.setattr(WholeBodyQP, "_drop_box", lambda self: (False, "disabled", 0))
     strict = make()
     assert not strict.solve(kin, _tasks(robot, kin)).ok and strict.failures == 1

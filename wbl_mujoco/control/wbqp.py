@@ -25,9 +25,11 @@ and :math:`\tau = M_j\dot\nu + h_j - J_{f,j}^\top f` [N m] from the actuated row
 
 One :class:`WholeBodyQP` is built per contact set (fixed dimensions), so the ProxSuite problem
 is initialised once (``init``) and then updated and solved warm-started every tick. A failed
-solve never raises: it is retried once from a fresh initialisation, then solved with the torque
-and joint-limit bounds relaxed, and only then are the previous torques returned; every fallback
-is counted and logged (:attr:`QPResult.fallback`).
+solve never raises: it is retried once from a fresh initialisation, then with gentler
+joint-limit braking, then without the joint-limit box (torque bounds kept), then with the
+torque and joint-limit bounds relaxed (optional), and only then are the previous torques
+returned; every fallback is counted (:meth:`WholeBodyQP.solve`) and named in
+:attr:`QPResult.fallback`.
 """
 
 from __future__ import annotations
@@ -148,6 +150,7 @@ class WholeBodyQP:
         self.failures = 0
         self.relaxed = 0
         self.softened = 0
+        self.unboxed = 0
         self.solves = 0
         self._last_tau: np.ndarray | None = None
 
@@ -237,6 +240,19 @@ class WholeBodyQP:
                 return out
         return out
 
+    def _drop_box(self) -> tuple[bool, str, int]:
+        """Retry without the joint-limit box, the torque bounds kept. The box is a braking
+        heuristic on top of MuJoCo's own joint limits; a stance joint moving fast toward its
+        limit (a foot rolling onto its edge: the ankle roll at 6.7 rad/s, 0.5 rad from the
+        limit, human_flat) asks a braking the contacts and torque limits cannot give, and the
+        relaxed solution then lies within every torque limit."""
+        self._l_box[:] = -_INF
+        self._u_box[:] = _INF
+        out = self._attempt(reinit=True)
+        if out[0]:
+            self.unboxed += 1
+        return out
+
     def _relax(self) -> None:
         """Drop the torque rows' bounds and the joint-limit box (MuJoCo clips the torques)."""
         self._l[self._tau_rows] = -_INF
@@ -249,11 +265,12 @@ class WholeBodyQP:
 
         Cascade: warm-started solve; on failure a cold re-initialised solve; then the same
         problem with the joint-limit braking horizon 2x and 4x longer (:attr:`softened`); then
-        the relaxed problem (no torque or joint-limit bounds, and ProxSuite's
-        closest-primal-feasible solution if even that is infeasible; skipped without
-        ``relax_fallback``); then the previous torques. Anything but the first three counts
-        as a failure (:attr:`failures`; :attr:`relaxed` counts the relaxed solves) and is
-        logged.
+        without the joint-limit box, every torque bound kept (:attr:`unboxed`; the box is a
+        braking heuristic over MuJoCo's own limits, see :meth:`_drop_box`); then the relaxed
+        problem (no torque or joint-limit bounds, and ProxSuite's closest-primal-feasible
+        solution if even that is infeasible; skipped without ``relax_fallback``); then the
+        previous torques. Anything but the first four counts as a failure (:attr:`failures`;
+        :attr:`relaxed` counts the relaxed solves) and is logged.
         """
         t0 = time.perf_counter()
         self._assemble(kin, tasks)
@@ -264,7 +281,11 @@ class WholeBodyQP:
             ok, status, iters = self._attempt(reinit=True)
         if not ok and self._box:
             ok, status, iters = self._soften_limits(kin)
-        fallback = None
+        unboxed = False
+        if not ok and self._box:
+            ok, status, iters = self._drop_box()
+            unboxed = ok
+        fallback = "no joint-limit box" if unboxed else None
         if not ok:
             first_status = status
             relaxed_ok = False
