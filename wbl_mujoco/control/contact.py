@@ -221,6 +221,9 @@ class ToeContact(SurfaceContact):
                          kd=kd)
         self.motion_dim = 5
         self._j6: np.ndarray | None = None
+        # row selector [I 0; 0 e_x^T; 0 e_z^T] (6 -> 5); its angular rows follow the sole
+        self._sel = np.zeros((5, 6))
+        self._sel[0:3, 0:3] = np.eye(3)
 
     def motion_rows(
         self, model: pin.Model, data: pin.Data, v: np.ndarray
@@ -228,8 +231,7 @@ class ToeContact(SurfaceContact):
         j6 = pin.getFrameJacobian(model, data, self.frame, _LWA)
         acc = pin.getFrameClassicalAcceleration(model, data, self.frame, _LWA).vector
         rot = data.oMf[self.frame].rotation
-        sel = np.zeros((5, 6))
-        sel[0:3, 0:3] = np.eye(3)
+        sel = self._sel
         sel[3, 3:6] = rot[:, 0]
         sel[4, 3:6] = rot[:, 2]
         jc = sel @ j6

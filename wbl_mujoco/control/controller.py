@@ -116,22 +116,17 @@ class WholeBodyController:
                               pelvis_cost=g.ik_pelvis_cost,
                               obstacle_margin=g.ik_obstacle_margin)
         nv = self.robot.model.nv
-        corners = sole_corners(model, self.index)
-        self.foot_contacts = tuple(
-            SurfaceContact(
-                f"{side}_foot", self.robot.sole_frames[i], corners[i], mu=g.friction,
-                fmin=g.corner_fmin, kd=g.contact_kd,
-            )
-            for i, side in enumerate(SIDES)
-        )
-        toes = toe_corners(model, self.index)
-        self.toe_contacts = tuple(
-            ToeContact(
-                f"{side}_foot", self.robot.toe_frames[i], toes[i], mu=g.friction,
-                fmin=g.corner_fmin, kd=g.contact_kd,
-            )
-            for i, side in enumerate(SIDES)
-        )
+        def soles(kind: type[SurfaceContact], frames: tuple[int, int],
+                  corners: tuple[np.ndarray, np.ndarray]) -> tuple[SurfaceContact, ...]:
+            return tuple(kind(f"{side}_foot", frames[i], corners[i], mu=g.friction,
+                              fmin=g.corner_fmin, kd=g.contact_kd)
+                         for i, side in enumerate(SIDES))
+
+        # flat soles, and the toe edges of heel-off soles (same names: one foot, two contacts)
+        self.foot_contacts = soles(SurfaceContact, self.robot.sole_frames,
+                                   sole_corners(model, self.index))
+        self.toe_contacts = soles(ToeContact, self.robot.toe_frames,
+                                  toe_corners(model, self.index))
         self.heel_off_rule = HeelOffRule(g.heel_off_margin, g.heel_off_lead)
         m_pin = self.robot.model
         self._ankle_q = tuple(
