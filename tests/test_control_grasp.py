@@ -21,7 +21,9 @@ from wbl_mujoco.control.grasp import (
     grasp_model,
 )
 from wbl_mujoco.control.handle_swing import HandleSwing
+from wbl_mujoco.control.pm_swing import GRASP_COM_AHEAD, GRASP_COM_Y, grasp_com
 from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.robot.model import JOINT_NAMES
 from wbl_mujoco.robot.robot_index import RobotIndex
 from wbl_mujoco.world.handle import grasp_equality_name
 from wbl_mujoco.world.parse import load_scenario
@@ -148,3 +150,27 @@ def test_swing_without_grasp_falls(scenario):
     clauses = res.clauses()
     assert ("fall", "pelvis_height") in clauses or ("fall", "tilt") in clauses \
         or ("contact", "gap") in clauses, clauses
+
+
+def test_grasp_pose_does_not_depend_on_where_the_arms_were(scenario):
+    """The reach's CoM target (``grasp_com``: the static IK of the grasping pose) from the
+    standing start and from the same start with the arms and waist 0.05 rad away: the same
+    pose. Solved from the arms as they were, some such starts ended on straight knees with the
+    torso rolled and a foot off its sole target, a CoM 10 cm from its target."""
+    swing = HandleSwing(scenario)
+    m, ctl = swing.model, swing.controller
+    d = mujoco.MjData(m)
+    swing.scene.reset(d)
+    mujoco.mj_forward(m, d)
+    ctl.reset(d)
+    com_xy = np.r_[swing.stance0[0, 0] + GRASP_COM_AHEAD, GRASP_COM_Y]
+    home = grasp_com(ctl, m, d, swing.hand, swing.pivot, swing.stance0, com_xy)
+    rng = np.random.default_rng(0)
+    for name in JOINT_NAMES:
+        if any(part in name for part in ("waist", "shoulder", "elbow")):
+            adr = int(m.joint(swing.index.prefix + name).qposadr[0])
+            d.qpos[adr] += 0.05 * rng.choice((-1.0, 1.0))  # a set-up, not a run
+    mujoco.mj_forward(m, d)
+    moved = grasp_com(ctl, m, d, swing.hand, swing.pivot, swing.stance0, com_xy)
+    assert np.linalg.norm(moved - home) < 1e-3, (home, moved)
+    assert np.linalg.norm(home[:2] - com_xy) < 0.02, (home, com_xy)

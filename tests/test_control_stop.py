@@ -6,10 +6,12 @@ runs (marker ``sim``) are judged by the driver's own monitors (fall, contact, re
 on top, as for flat_walk: every landing on its tread (checked where the swing foot touches
 down), CoM RMS < 3 cm, zero QP failures, and here the robot's feet stay off the human's tread
 while the human is in the corridor. The stop, hold, relaunch and the step onto the human's
-tread pass in every run; the whole run to the end is a non-strict xfail (it falls in step 5
-in about 1 of 8 runs, numbers in its reason). With the stop taken out (the ha step replaced by
-a walking step onto the human's tread: the open-loop baseline's commands) the robot walks
-into the human.
+tread pass in every run, and so does the whole run to the end since the yaw row of the
+walking gains' angular momentum task (``control/walk_tuning.py``: before it the stance foot of
+step 4 spun about its toe and the robot fell in step 5 in about 1 run of 3; with it 14 of 14
+runs, 8 of them from perturbed starts, walk to the end). With the stop taken out (the ha
+step replaced by a walking step onto the human's tread: the open-loop baseline's commands)
+the robot walks into the human.
 
 Measured (single-threaded BLAS, the tree of 12 Dec 23:45): no fall, no violation, CoM RMS
 0.72 cm, 0 QP failures; the stop's measured apex 0.013 m/s and step length 0.170 m (cell
@@ -268,14 +270,9 @@ def test_human_flat_stops_holds_relaunches_and_walks_on() -> None:
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "the stop, hold, relaunch and the step after it pass (test above); the whole run passes "
-    "7 of 8 times (no violation, CoM RMS 0.72 cm, 0 QP failures, stop apex 0.013 m/s, "
-    "length 0.170 m, contact mismatch 0.010-0.012 s), but ProxSuite runs are not bitwise "
-    "repeatable and in 1 of 8 runs (and 1 of 5 pytest runs) step 4 lands 1.4 cm high and "
-    "1.5 cm out (apex 0.657 m/s), an arm touches the rail in step 5 (t = 8.36 s) and the torso "
-    "tips: the second and third steps after the relaunch are as marginal as walking is"))
 def test_human_flat_walks_to_the_end() -> None:
+    """The whole run: the stop, the relaunch and the three steps after it to the last tread,
+    every step in its relation, the feet off the human's tread while it is there."""
     driver, result, trace = _drive_human_flat()
     summary = result.summary()
     assert not result.fell, summary

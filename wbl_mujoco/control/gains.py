@@ -12,7 +12,8 @@ class ControllerGains:
 
     Attributes:
         com_weight, com_kp, com_kd: CoM task.
-        momentum_weight, momentum_kd: centroidal angular momentum damping.
+        momentum_weight, momentum_kd: centroidal angular momentum damping; each is one value
+            or per world axis (x, y, z), which for a walk along +x is (roll, pitch, yaw).
         torso_weight, torso_kp, torso_kd: torso orientation.
         pelvis_weight, pelvis_kp, pelvis_kd: pelvis (floating base) orientation, level with
             the torso target's heading (weight 0: off; a caller may switch it per phase with
@@ -49,8 +50,8 @@ class ControllerGains:
     com_weight: float = 10.0
     com_kp: float = 100.0
     com_kd: float = 20.0
-    momentum_weight: float = 0.05
-    momentum_kd: float = 10.0
+    momentum_weight: float | tuple[float, float, float] = 0.05
+    momentum_kd: float | tuple[float, float, float] = 10.0
     torso_weight: float = 2.0
     torso_kp: float = 100.0
     torso_kd: float = 20.0

@@ -289,7 +289,13 @@ def grasp_com(ctl: WholeBodyController, model: mujoco.MjModel, data: mujoco.MjDa
     ik.com_task.set_cost(np.array([10.0, 10.0, 0.01]))  # the height is the leg's to choose
     feet = tuple((np.asarray(p, dtype=np.float64).copy(), np.eye(3)) for p in soles)
     try:
+        # from the legs as they stand and the upper body at home: the arms' state at the end
+        # of a walk differs from run to run, and from some (the end_swing test's, a few
+        # hundredths of a radian away) the iteration ended on straight knees with the torso
+        # rolled 0.5 rad and a foot 14 cm off its sole target (CoM 10 cm from com_xy)
         ik.reset(q_now)
+        ik.home_joints([n for n in JOINT_NAMES
+                        if any(part in n for part in ("waist", "shoulder", "elbow"))])
         q = ik.solve_static(refs, (feet[0], feet[1]), iterations=iterations)
     finally:
         hand_task.set_position_cost(saved[0])

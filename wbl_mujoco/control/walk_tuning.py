@@ -45,7 +45,9 @@ stairs_moderate but tips flat_walk in step 2, 0.77 lets an arm touch the rail in
 WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_weight=30.0,
                              torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
                              pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
-                             ik_obstacle_margin=0.05, qp_relax_fallback=False)
+                             ik_obstacle_margin=0.05, qp_relax_fallback=False,
+                             momentum_weight=(0.05, 0.05, 1.0),
+                             momentum_kd=(10.0, 10.0, 0.0))
 """Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
 up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10
@@ -68,7 +70,21 @@ cm; foot 30, kp 150 0.658 / 0.658 / 0.89 cm (flat_walk: 0.640 / 0.640 / 0.74 cm)
 reference IK's pelvis task (cost 5, level with the torso's heading; 0 before) lowers the
 step-1 apex by 0.02 m/s and the CoM RMS by 1 mm. Its hands and forearms keep 0.05 m from the
 treads and handrails (instead of 0.02): at 0.02 the forearm on the stance side brushed the
-rail in the stop's rest pose in some runs (measured sim clearance 1.9-2.2 cm there)."""
+rail in the stop's rest pose in some runs (measured sim clearance 1.9-2.2 cm there).
+
+The yaw row of the angular momentum task weighs 1.0 with no damping (k̇_z toward 0: the QP
+asks the feet for as little friction yaw moment as it can, and the arms and torso counter the
+swing leg's yaw instead); roll and pitch keep 0.05 with kd 10. With 0.05 on every axis the
+stance foot of the second step after a relaunch (human_flat step 4, the CoP at its toe edge,
+where little friction torque is left) spun about its toe and slid 80-84 mm in every failing
+run (3.3 mm in a passing one), and the robot fell in step 5: 16 of 24 perturbed starts passed
+the gate; with this yaw row 8 of 8 (0.7 mm), the other gates unchanged. Yaw damped (kd 10)
+instead: 12 of 12, but in the stop's hold the lightly loaded closing foot, asked for
+friction to damp the yaw, flickers off the tread for 0.049 s (0.015 s before, 0.010 s without
+damping). The pitch row is the CoP's: 1.0 on every axis also passes human_flat but slows the
+stair swing foot (it stops rising 10 cm below its reference, paper_fig6 falls in step 1); a QP
+CoP margin of 2 cm inside the sole corners leaves too little to brake the CoM (every gate
+fails)."""
 
 YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
 YAW_POSTURE_WEIGHT = 50.0
