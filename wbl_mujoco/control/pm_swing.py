@@ -290,9 +290,9 @@ def grasp_com(ctl: WholeBodyController, model: mujoco.MjModel, data: mujoco.MjDa
     feet = tuple((np.asarray(p, dtype=np.float64).copy(), np.eye(3)) for p in soles)
     try:
         # from the legs as they stand and the upper body at home: the arms' state at the end
-        # of a walk differs from run to run, and from some (the end_swing test's, a few
-        # hundredths of a radian away) the iteration ended on straight knees with the torso
-        # rolled 0.5 rad and a foot 14 cm off its sole target (CoM 10 cm from com_xy)
+        # of a walk differs from run to run, and from one (the end_swing test's, its elbow
+        # 0.004 rad away) the iteration ended on straight knees with the torso rolled 0.5 rad
+        # and a foot 14 cm off its sole target (CoM 10 cm from com_xy)
         ik.reset(q_now)
         ik.home_joints([n for n in JOINT_NAMES
                         if any(part in n for part in ("waist", "shoulder", "elbow"))])
