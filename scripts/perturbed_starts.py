@@ -18,6 +18,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import sys  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -25,6 +26,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from wbl_mujoco.control import driver as driver_module  # noqa: E402
+from wbl_mujoco.exceptions import WblError  # noqa: E402
 from wbl_mujoco.run.closed_loop import run_scenario  # noqa: E402
 from wbl_mujoco.world.parse import load_scenario  # noqa: E402
 
@@ -60,6 +62,11 @@ def main() -> None:
     ap.add_argument("--sigma", type=float, default=1e-9, help="[rad/s] on the joint velocities")
     ap.add_argument("--workers", type=int, default=2)
     a = ap.parse_args()
+    try:  # a bad file: one line and exit 2, before any worker starts
+        load_scenario(Path(a.scenario))
+    except WblError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
     jobs = [(a.scenario, seed, a.sigma) for seed in range(a.seeds)]
     # one fresh process per run: a worker patches ScenarioDriver for its own run only
     with ProcessPoolExecutor(a.workers, max_tasks_per_child=1) as pool:
