@@ -20,10 +20,11 @@ vector from the site to the box's lowest point along n at the hand's current rot
   (s the minimum-jerk blend, h the lift [m]): the hand rises over the rail and comes down on it
   along −n;
 - over the departure :math:`[t_1, t_1 + T)`, from the contact target g to the free hand f(t)
-  (CoM + the planner's offset), per axis a minimum-jerk blend, the lateral one (off the rail)
-  over the first half, the forward one over the last 3/4, plus a lift :math:`h_d \sin^2(\pi
-  u)\,n`: the plan's straight move back would drag the hand, at the rail's height, into the
-  next tread's rail end and post ahead of it;
+  (CoM + the planner's offset), per axis a minimum-jerk blend: the lateral one (off the rail)
+  over the first 40 %, the vertical one only over the second half, the forward one over the
+  last 3/4, plus a lift :math:`h_d \sin^2(\pi u)\,n`. The plan's straight move back would
+  drag the hand, at the rail's height, into the next tread's rail end and post ahead of it;
+  and a hand that comes down while it is still over the rail lands on it again;
 - the touch gate: a planned push joins the QP's support only once MuJoCo reports that hand
   touching a rail (a unilateral contact the hand has not made pushes on nothing). Until then the
   site target keeps descending along −n at ``descent`` [m/s] from :math:`p - o(R) - d\,n`, at
@@ -51,6 +52,12 @@ from wbl_mujoco.spec.vocabulary import Mode
 
 RAIL_NORMAL = (0.0, 0.0, 1.0)
 """Contact normal of a push on a rail top (world frame)."""
+
+_DEPART_WINDOWS = ((0.25, 1.0), (0.0, 0.4), (0.5, 1.0))
+"""Departure blend windows (fractions of ``approach_s``) per world axis x, y, z: clear the rail
+sideways before coming down. Measured on paper_fig6 (the brace of the huge drop, step 6) with
+the vertical blend over the whole departure: the left hand, 4 cm behind its lateral reference,
+came down on rail_left_7 again 0.2 s after the release (92 N, unscheduled)."""
 
 
 @dataclass(frozen=True)
@@ -201,7 +208,7 @@ class HandPushGate:
                 goal = self.contact_target(p, rotation)
                 keep = np.zeros(3)  # the share of the contact target, per axis
                 dkeep = np.zeros(3)
-                for a, (w0, w1) in enumerate(((0.25, 1.0), (0.0, 0.5), (0.0, 1.0))):
+                for a, (w0, w1) in enumerate(_DEPART_WINDOWS):
                     sa, dsa, _ = min_jerk((u - w0) / (w1 - w0))
                     keep[a], dkeep[a] = 1.0 - sa, -dsa / ((w1 - w0) * T)
                 b = math.sin(math.pi * u) ** 2

@@ -149,8 +149,14 @@ step 0's length at 0.527 m, outside its cell)."""
 PUSH_TORSO_LEAD = 0.1
 """How long [s] before a planned push the torso task turns firm (:data:`PUSH_TORSO_WEIGHT`)."""
 
-PUSH_TORSO_TAIL = 0.4
-"""How long [s] after a planned push the torso task stays firm."""
+PUSH_TORSO_TAIL = 0.2
+"""How long [s] after a planned push the torso task stays firm. Measured on paper_fig6 (step
+3, the step after the hind-arm push of the huge rise): with 0.4 the firm torso covers the swing
+leg's forward acceleration (1.2 m in 0.45 s, lifting 0.28 m over two risers), the QP cannot pay
+the leg's angular momentum with the torso and pays it with the stance CoP instead (the CoP
+2-4 cm behind the toe, the braking force 10-60 N where the pendulum gives 130 N); the CoM
+runs 2.9 cm ahead of the plan and the apex is 0.521 m/s in the cell [0.3, 0.5]. With 0.2 the
+apex is 0.491 m/s (0.05: 0.495); the huge_drop gate passes from 4 of 4 perturbed starts."""
 
 SETTLE_S = 1.0
 """Simulated time [s] the robot holds the plan's final reference after its end before the
