@@ -58,6 +58,7 @@ from wbl_mujoco.control.drive_result import (
     TickHook,
 )
 from wbl_mujoco.control.feedback import PlanClock, RealTimeClock, StopPosture, TouchdownGate
+from wbl_mujoco.control.foot_placement import LateralPlacement
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.grasp import GraspManager, grasp_model
 from wbl_mujoco.control.hand_push import HandBox, HandPushGate, push_contacts
@@ -209,6 +210,10 @@ class ScenarioDriver:
         waits: SLM waits of the first plan (see :func:`plan_steps`).
         plan_treads: the treads the planner plans on (default the scene's; a baseline that
             does not know of the cracks plans on treads without them).
+        grasp_enabled: the PM grasp constraint (False: the test that shows the crack run
+            falls without it).
+        foot_placement: the swing foot's lateral landing follows the CoM's lateral error
+            (:class:`LateralPlacement`); False: the plan's footholds.
     """
 
     def __init__(
@@ -228,6 +233,7 @@ class ScenarioDriver:
         waits: Mapping[int, float] | None = None,
         plan_treads: Sequence[Tread] | None = None,
         grasp_enabled: bool = True,
+        foot_placement: bool = True,
     ) -> None:
         if scene.handles and not _has_grasp_model(scene):
             scene = grasp_model(scene)
@@ -238,6 +244,8 @@ class ScenarioDriver:
         self.plan_treads = tuple(plan_treads or scene.scenario.treads)
         self.waits = dict(waits or {})
         self.grasp_enabled = grasp_enabled
+        self.placement = (LateralPlacement(self.params.com_height) if foot_placement
+                          else None)
         self.walk, self.plan = self._plan_walk(0)
         self.stop_height = stop_height
         self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
@@ -373,6 +381,8 @@ class ScenarioDriver:
         self.clock = self.make_clock(self.plan)
         self.t0 = 0.0
         self._touchdown = TouchdownGate()
+        if self.placement is not None:
+            self.placement.reset()
         self._k_now = 0
         touching = (True, True)
         hand_touching = (False, False)
@@ -417,13 +427,20 @@ class ScenarioDriver:
                         replans.append((float(d.time), new_plan.reason))
                         ref = self._sample(tau)
                 k = self.global_step(ref.k)
+                ctrl_ref, next_ref = ref, self._sample(tau + 1e-3)
+                if self.placement is not None and self.last_info is not None:
+                    feet_y = d.site_xpos[idx.sole_sites][:, 1]
+                    self.placement.update(self.plan, tau, ref, self.last_info.com,
+                                          self.last_com_velocity, (feet_y[0], feet_y[1]))
+                    ctrl_ref = self.placement.apply(ref, self.plan)
+                    next_ref = self.placement.apply(next_ref, self.plan)
                 if tracker is None or k != tracker.k:
                     if tracker is not None:
                         records.append(self._close(tracker, d, relation, violations))
                     tracker = (self._open(k, ref.k, d, sensor) if k < len(self.commands)
                                else None)
-                phase = phase_from_reference(ref, next_ref=self._sample(tau + 1e-3))
-                support, refs = self._gate(self._touchdown, ref, phase.support,
+                phase = phase_from_reference(ctrl_ref, next_ref=next_ref)
+                support, refs = self._gate(self._touchdown, ctrl_ref, phase.support,
                                            phase.references, touching, dt)
                 support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
                 self._stop_pelvis(tau, ref.k)
@@ -570,6 +587,8 @@ class ScenarioDriver:
             span, plan = self._plan_walk(span.k0)
         self.swing, self._next = None, None
         self.walk, self.plan = span, plan
+        if self.placement is not None:  # the new walk is planned from where the feet landed
+            self.placement.reset()
         self._plan_changed()
         self._blend = None
         self.t0 = float(d.time)

@@ -3,11 +3,12 @@
 Variables x_0..x_K [m]: x_k is the stance foothold of step k, x_K the last landing. Each foot
 stays on its tread (the sole ``foothold_margin`` inside its edges; a stop's closing foot may
 use the whole tread, except in a plan that starts in its stop: there x_1 is where the other
-foot stands at t = 0), and each step's length x_{k+1} - x_k lies inside the keyframe cell
-T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds). Among those, the program minimises
-the weighted L1 distance to the preferred values: the keyframe step length, then the tread
-centre, and a stop's ``stop_step``. A caller's preferred footholds (``prefer``) come before all
-of those.
+foot stands at t = 0; its toe ``riser_clearance`` more behind the riser of a huge rise
+ahead, when the program stays feasible with it), and each step's length x_{k+1} - x_k lies
+inside the keyframe cell T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds). Among
+those, the program minimises the weighted L1 distance to the preferred values: the keyframe
+step length, then the tread centre, and a stop's ``stop_step``. A caller's preferred
+footholds (``prefer``) come before all of those.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.keyframes import KeyframeGrid
 from wbl_mujoco.phase_space.params import PlannerParams
 from wbl_mujoco.spec.vocabulary import Mode
-from wbl_mujoco.world.scenario import Tread
+from wbl_mujoco.world.scenario import HUGE_RISE, Tread
 
 
 def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
@@ -36,10 +37,13 @@ def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
     ``prefer`` pulls x_j toward a value [m] with the largest weight (:data:`PREFER_WEIGHT`),
     clamped to x_j's tread (the walk to a gap's edge before a swing).
     """
-    try:
-        return _solve(commands, treads, grid, p, 0.01, pinned or {}, prefer or {})
-    except PlanError:
-        return _solve(commands, treads, grid, p, 0.002, pinned or {}, prefer or {})
+    for inset, risers in ((0.01, True), (0.002, True), (0.01, False), (0.002, False)):
+        try:
+            return _solve(commands, treads, grid, p, inset, pinned or {}, prefer or {},
+                          risers)
+        except PlanError as err:
+            last = err
+    raise last
 
 
 PREFER_WEIGHT = 10.0
@@ -52,9 +56,18 @@ walk to the first gap's edge stretched steps 7-9 to 0.74 m (cell [0.65, 0.75]) a
 drop's MMCM step 8 then needed 5.1 m/s^2, outside the friction cones (a PlanError)."""
 
 
+def _front_room(treads: Sequence[Tread], t: int, p: PlannerParams, risers: bool) -> float:
+    """Extra room [m] a sole on tread t keeps from its front edge: the riser clearance when the
+    next tread is a huge rise (a moderate riser the swing's lift-off clears, see
+    :func:`~.swing.horizontal_start`)."""
+    if not risers or t + 1 >= len(treads) or treads[t + 1].crack:
+        return 0.0
+    return p.riser_clearance if treads[t + 1].height >= treads[t].height + HUGE_RISE else 0.0
+
+
 def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
            p: PlannerParams, inset: float, pinned: Mapping[int, float],
-           prefer: Mapping[int, float]) -> list[float]:
+           prefer: Mapping[int, float], risers: bool) -> list[float]:
     K = len(commands)
     n = K + 1
     bounds: list[tuple[float, float]] = []
@@ -64,7 +77,8 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
     # room behind the first stance foot for the other foot at the start (>= 0.15 m); a plan
     # that starts in a stop has that foot closed ahead instead (x_1)
     room = 0.0 if first_stop else min(p.initial_rear_gap, 0.15)
-    bounds.append((c0.x_start + m + room, c0.x_end - m))
+    bounds.append((c0.x_start + m + room,
+                   c0.x_end - m - _front_room(treads, commands[0].from_tread, p, risers)))
     rows, lo, hi = [], [], []
     terms: list[tuple[dict[int, float], float, float]] = [
         ({0: 1.0}, c0.x_center + p.initial_stance_offset, 1.0)]
@@ -75,7 +89,8 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         # foot stands there from t = 0, landed by a swing)
         margin = 0.0 if c.p is Mode.SLM and k > 0 else p.foothold_margin
         mm = p.foot_half_length + margin
-        bounds.append((to.x_start + mm, to.x_end - mm))
+        bounds.append((to.x_start + mm,
+                       to.x_end - mm - _front_room(treads, c.to_tread, p, risers)))
         cell = grid.cell(c.q)
         rows.append((k, k + 1))
         lo.append(cell.l_lo + inset)

@@ -26,7 +26,7 @@ from wbl_mujoco.phase_space.mode import POLY, Piece, eval_piece
 from wbl_mujoco.phase_space.pipm import PIPM
 from wbl_mujoco.phase_space.plan import ContactInterval, Plan, Timeline
 from wbl_mujoco.phase_space.summary import mmcm_forces, summaries
-from wbl_mujoco.phase_space.swing import Swing
+from wbl_mujoco.phase_space.swing import Swing, horizontal_start
 from wbl_mujoco.phase_space.switch import lateral_foot_placement
 from wbl_mujoco.spec.vocabulary import Mode, SysAction
 
@@ -220,11 +220,14 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
         fpieces[f].append(("fix", since[f], t, pos[f], True))
         contacts.append(ContactInterval(("left_foot", "right_foot")[f], since[f], t, pos[f]))
 
+    edges = [(tr.x_start, tr.height) for tr in treads if not tr.crack]
+
     def swing(f: int, lift: float, land: float, target) -> None:
         stance_until(f, lift)
         start = pos[f]
-        fpieces[f].append(("swing", lift, land, Swing(lift, land, start, target,
-                                                       peak(start, target))))
+        z_peak = peak(start, target)
+        h0 = horizontal_start(start, target, z_peak, edges, p.foot_half_length)
+        fpieces[f].append(("swing", lift, land, Swing(lift, land, start, target, z_peak, h0)))
         pos[f], since[f] = target, land
 
     for k in range(K):

@@ -53,6 +53,12 @@ class PlannerParams:
         mass: robot mass [kg] (MMCM forces). mu: friction coefficient of feet and hands.
         handle_height, rail_y, rail_height, foot_half_length: see :mod:`geometry`.
         foothold_margin: extra distance of a sole from a tread edge.
+        riser_clearance: extra distance of a sole's toe from the riser of a huge rise ahead
+            (:func:`~.footholds.plan_footholds`). Measured on paper_fig6: the walk to the
+            first gap's edge shifted every foothold 0.17 m ahead of its tread centre, the toes
+            2 cm from the risers, and the stance shank touched the huge rise's riser in step
+            2. Before moderate risers it stretched the steps to the gap's edge to their
+            cell's bound instead (stair_crack then failed in step 2 or 4).
         g: gravity.
     """
 
@@ -87,6 +93,7 @@ class PlannerParams:
     rail_height: float = geo.RAIL_HEIGHT
     foot_half_length: float = geo.FOOT_HALF_LENGTH
     foothold_margin: float = 0.02
+    riser_clearance: float = 0.08
     g: float = geo.GRAVITY
 
     def __post_init__(self) -> None:
@@ -94,6 +101,9 @@ class PlannerParams:
                      "handle_height", "blend_halfwidth", "reach_s", "launch_fraction"):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"PlannerParams.{name} must be > 0, got {getattr(self, name)}")
+        if self.riser_clearance < 0.0:
+            raise ValueError("PlannerParams.riser_clearance must be >= 0, got "
+                             f"{self.riser_clearance}")
         if self.drop_com_lift < 0.0:
             raise ValueError(f"PlannerParams.drop_com_lift must be >= 0, got {self.drop_com_lift}")
         if self.handle_height <= self.com_height:

@@ -32,7 +32,7 @@ import numpy as np
 from wbl_mujoco.phase_space.commands import StepCommand
 from wbl_mujoco.phase_space.mode import Piece, eval_piece
 from wbl_mujoco.phase_space.path import HeightPath
-from wbl_mujoco.phase_space.swing import min_jerk
+from wbl_mujoco.phase_space.swing import Swing, min_jerk
 from wbl_mujoco.spec.vocabulary import Mode
 
 LIMBS = ("left_foot", "right_foot", "left_hand", "right_hand")
@@ -131,6 +131,14 @@ class Timeline:
             pos, vel = p[3].eval(min(max(t, p[1]), p[2]))
             return pos, vel, False
         return _eval_limb(p, t, com, com_vel)
+
+    def swing_at(self, t: float) -> Swing | None:
+        """The swing this limb is in at time t [s] (t0 <= t < t1), or None."""
+        i = bisect.bisect_right(self.starts, t) - 1
+        p = self.pieces[i if i > 0 else 0]
+        if p[0] == "swing" and p[1] <= t < p[2]:
+            return p[3]
+        return None
 
 
 _ZERO = (0.0, 0.0, 0.0)
@@ -236,6 +244,10 @@ class Plan:
         else:
             z, zd, zdd = eval_piece(pz, t)
         return (x, y, z), (xd, yd, zd), (xdd, ydd, zdd)
+
+    def foot_swing(self, foot: int, t: float) -> Swing | None:
+        """The swing foot ``foot`` (0 left, 1 right) is in at plan time t [s], or None."""
+        return self._feet[foot].swing_at(t)
 
     def sample(self, t: float) -> Reference:
         """The reference at plan time t [s] (clamped to [0, t_end])."""

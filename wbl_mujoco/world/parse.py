@@ -24,11 +24,10 @@ from typing import Any
 
 from wbl_mujoco.exceptions import ScenarioError
 from wbl_mujoco.phase_space.keyframes import KeyframeGrid
-from wbl_mujoco.world.scenario import Scenario, Tread
+from wbl_mujoco.world.scenario import HUGE_RISE, Scenario, Tread
 
 DEFAULT_TREAD_LENGTH = 0.6  # [m], [world] tread_length when absent
 MAX_RISE = 0.20  # [m], |rise| above this is outside every environment action
-HUGE_RISE = 0.10  # [m], |rise| >= this is huge (DESIGN.md section 5)
 AMBIGUITY_BAND = 0.002  # [m], values this close to a class or cell boundary are rejected
 MAX_TREADS = 1000
 MAX_HUMAN_S = 120.0  # [s]

@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+HUGE_RISE = 0.10
+"""[m] A rise with |rise| >= this is huge, a smaller one moderate (DESIGN.md section 5)."""
+
 
 @dataclass(frozen=True)
 class Tread:

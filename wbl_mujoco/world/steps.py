@@ -24,8 +24,8 @@ from dataclasses import dataclass
 from wbl_mujoco.phase_space.keyframes import KeyframeGrid
 from wbl_mujoco.spec.vocabulary import STOP, SWING, EnvAction, Keyframe
 from wbl_mujoco.world.admissible import env_violations
-from wbl_mujoco.world.parse import HUGE_RISE, fail
-from wbl_mujoco.world.scenario import Scenario
+from wbl_mujoco.world.parse import fail
+from wbl_mujoco.world.scenario import HUGE_RISE, Scenario
 
 
 @dataclass(frozen=True)
