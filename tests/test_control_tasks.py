@@ -176,3 +176,21 @@ def test_errors_and_targets(robot):
         ComTask(weight=-1.0)
     with pytest.raises(WblError, match=r"posture position has shape \(3,\); expected \(22,\)"):
         posture.set_target(np.zeros(3))
+
+
+def test_com_feedback_limit_saturates_the_pd_not_the_reference(robot):
+    q, v = random_state(robot, 5)
+    kin = kin_at(robot, q, v)
+    com = ComTask(kp=100.0, kd=20.0)
+    acc_ref = np.array([0.5, -0.3, 0.2])
+    com.set_target(kin.com + np.array([0.1, -0.1, 0.05]), kin.com_velocity(), acc_ref)
+    free = com.desired_acceleration(kin)
+    np.testing.assert_allclose(free - acc_ref, [10.0, -10.0, 5.0], atol=1e-9)
+    com.set_feedback_limit((np.inf, 4.0, np.inf))
+    np.testing.assert_allclose(com.desired_acceleration(kin) - acc_ref, [10.0, -4.0, 5.0],
+                               atol=1e-9)
+    com.set_feedback_limit(2.0)
+    np.testing.assert_allclose(com.desired_acceleration(kin) - acc_ref, [2.0, -2.0, 2.0],
+                               atol=1e-9)
+    with pytest.raises(WblError, match="CoM feedback limit must be > 0"):
+        com.set_feedback_limit((1.0, 0.0, 1.0))

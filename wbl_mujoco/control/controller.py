@@ -73,8 +73,13 @@ class ControlInfo:
 
 _TASK_GAIN_FIELDS = tuple(f"{task}_{x}" for task in ("com", "torso", "pelvis", "foot", "hand",
                                                     "posture") for x in ("weight", "kp", "kd")
-                          ) + ("momentum_weight", "momentum_kd")
+                          ) + ("momentum_weight", "momentum_kd", "com_feedback_limit")
 """The :class:`ControllerGains` fields :meth:`WholeBodyController.apply_gains` changes."""
+
+
+def _feedback_limit(g: ControllerGains) -> float | tuple[float, float, float]:
+    """The CoM task's feedback saturation of ``g`` (inf: none)."""
+    return np.inf if g.com_feedback_limit is None else g.com_feedback_limit
 
 
 def _level_with_heading_of(rotation: np.ndarray) -> np.ndarray:
@@ -139,6 +144,7 @@ class WholeBodyController:
             for i, side in enumerate(SIDES)
         )
         self.com_task = ComTask(g.com_weight, g.com_kp, g.com_kd)
+        self.com_task.set_feedback_limit(_feedback_limit(g))
         self.momentum_task = AngularMomentumTask(g.momentum_weight, g.momentum_kd)
         self.torso_task = FrameTask(
             self.robot.torso_frame, "torso", g.torso_weight, g.torso_kp, g.torso_kd,
@@ -262,6 +268,7 @@ class WholeBodyController:
         self.ik.set_pelvis_cost(g.ik_pelvis_cost)
         self.com_task.set_weight(g.com_weight)
         self.com_task.set_gains(g.com_kp, g.com_kd)
+        self.com_task.set_feedback_limit(_feedback_limit(g))
         self.momentum_task.set_weight(g.momentum_weight)
         self.momentum_task.set_gains(0.0, g.momentum_kd)
         for task, (w, kp, kd) in (

@@ -12,6 +12,8 @@ class ControllerGains:
 
     Attributes:
         com_weight, com_kp, com_kd: CoM task.
+        com_feedback_limit: saturation of the CoM task's PD feedback [m/s²], one value or per
+            world axis (None: none).
         momentum_weight, momentum_kd: centroidal angular momentum damping; each is one value
             or per world axis (x, y, z), which for a walk along +x is (roll, pitch, yaw).
         torso_weight, torso_kp, torso_kd: torso orientation.
@@ -50,6 +52,7 @@ class ControllerGains:
     com_weight: float = 10.0
     com_kp: float = 100.0
     com_kd: float = 20.0
+    com_feedback_limit: float | tuple[float, float, float] | None = None
     momentum_weight: float | tuple[float, float, float] = 0.05
     momentum_kd: float | tuple[float, float, float] = 10.0
     torso_weight: float = 2.0

@@ -6,6 +6,8 @@ controllers (the PM swing, the hand pushes) and the tests read them from here.
 
 from __future__ import annotations
 
+import math
+
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.pm_swing import SwingTimes
 
@@ -47,7 +49,8 @@ WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_
                              pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
                              ik_obstacle_margin=0.05, qp_relax_fallback=False,
                              momentum_weight=(0.05, 0.05, 1.0),
-                             momentum_kd=(10.0, 10.0, 0.0))
+                             momentum_kd=(10.0, 10.0, 0.0),
+                             com_feedback_limit=(math.inf, 4.0, math.inf))
 """Walking weights. With the stand-tuned weights (CoM 10, foot 10, torso 2) the QP trades the
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
 up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10
@@ -84,7 +87,18 @@ friction to damp the yaw, flickers off the tread for 0.049 s (0.015 s before, 0.
 damping). The pitch row is the CoP's: 1.0 on every axis also passes human_flat but slows the
 stair swing foot (it stops rising 10 cm below its reference, paper_fig6 falls in step 1); a QP
 CoP margin of 2 cm inside the sole corners leaves too little to brake the CoM (every gate
-fails)."""
+fails).
+
+The CoM task's lateral PD feedback saturates at 4 m/s² (``com_feedback_limit``; the sagittal
+and vertical rows are free). The stance sole can brake a lateral error by about g / z · 5 cm ≈
+0.7 m/s²; a larger demand the QP meets by rolling the torso over the stance hip. Measured on
+paper_fig6 after the huge drop's late landing (a lateral error of 3 cm and 0.08 m/s asked 10
+m/s²): the torso rolled from 3 to 30 deg in 0.6 s and the robot fell in step 7; with the limit
+step 7 walks in its cell and the run goes on to the stop for the human (step 8). Over random_50
+draws 6-15 the runs reach 52 steps instead of 44, none fewer (draws 2 and 3 of the bench then
+fail two to five steps earlier, an upper arm on the rail). Saturating the sagittal row too (3 or
+5 m/s²) lets the apex after a large swing overshoot (step 1 0.70-0.77 m/s in [0.5, 0.7], step 3
+0.64-0.73 in [0.3, 0.5])."""
 
 YAW_JOINTS = ("left_hip_yaw", "right_hip_yaw", "waist_yaw")
 YAW_POSTURE_WEIGHT = 50.0

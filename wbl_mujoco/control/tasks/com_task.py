@@ -1,5 +1,7 @@
-r"""Centre-of-mass task: :math:`J_{com}\dot\nu + \dot J_{com}\nu = \ddot c_{ref} + K_p(c_{ref}-c)
-+ K_d(\dot c_{ref}-\dot c)` [m/s²], world frame."""
+r"""Centre-of-mass task: :math:`J_{com}\dot\nu + \dot J_{com}\nu = \ddot c_{ref} +
+\mathrm{sat}_L\big(K_p(c_{ref}-c) + K_d(\dot c_{ref}-\dot c)\big)` [m/s²], world frame, with
+the PD feedback saturated per axis at L (:meth:`ComTask.set_feedback_limit`; none by
+default)."""
 
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import numpy.typing as npt
 
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.control.tasks.task import TargetNotSet, Task, _vec3
+from wbl_mujoco.exceptions import WblError
 
 
 class ComTask(Task):
@@ -21,6 +24,7 @@ class ComTask(Task):
         name: str = "com",
     ) -> None:
         super().__init__(name, 3, weight, kp, kd)
+        self._limit = np.full(3, np.inf)
         self._pos: np.ndarray | None = None
         self._vel = np.zeros(3)
         self._acc = np.zeros(3)
@@ -35,6 +39,19 @@ class ComTask(Task):
         self._pos = _vec3(position, "CoM position")
         self._vel = _vec3(velocity, "CoM velocity")
         self._acc = _vec3(acceleration, "CoM acceleration")
+
+    def set_feedback_limit(self, limit: npt.ArrayLike) -> None:
+        """Saturate the PD feedback at ``limit`` [m/s²] per world axis (inf: none). The
+        reference acceleration is not saturated."""
+        lim = np.broadcast_to(np.asarray(limit, dtype=np.float64), (3,)).copy()
+        if np.any(np.isnan(lim)) or np.any(lim <= 0.0):
+            raise WblError("CoM feedback limit must be > 0 (inf: none) per axis")
+        self._limit = lim
+
+    def desired_acceleration(self, kin: RobotKinematics) -> np.ndarray:
+        fb = self.kp * self.compute_error(kin) + self.kd * self.compute_velocity_error(kin)
+        np.clip(fb, -self._limit, self._limit, out=fb)
+        return self.reference_acceleration() + fb
 
     @property
     def target(self) -> np.ndarray:
