@@ -85,3 +85,5 @@ def test_the_swing_foot_keeps_its_distance_from_the_stance_foot(plan) -> None:
 def test_a_bad_setting_is_refused() -> None:
     with pytest.raises(ValueError, match="LateralPlacement"):
         LateralPlacement(0.73, freeze=0.0)
+    with pytest.raises(ValueError, match="LateralPlacement"):
+        LateralPlacement(0.73, deadband=-0.01)

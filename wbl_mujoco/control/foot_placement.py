@@ -48,15 +48,18 @@ class LateralPlacement:
         limit: Δ_max [m].
         freeze: u after which Δy is held.
         min_width: least lateral distance [m] of the swing foot's aim from the stance foot.
+        filter_s: time constant [s] of the error's low pass (0: none).
+        max_rate: fastest change of Δy [m/s].
+        deadband: d [m] of the dead zone.
     """
 
     def __init__(self, com_height: float, gain: float = 1.0, limit: float = 0.05,
                  freeze: float = 0.7, min_width: float = 0.14, filter_s: float = 0.05,
                  max_rate: float = 0.2, deadband: float = 0.02) -> None:
         if (not com_height > 0.0 or gain < 0.0 or limit < 0.0 or not 0.0 < freeze <= 1.0
-                or filter_s < 0.0 or not max_rate > 0.0):
-            raise ValueError("LateralPlacement: need com_height > 0, gain >= 0, limit >= 0, "
-                             "freeze in (0, 1], filter_s >= 0 and max_rate > 0")
+                or min_width < 0.0 or filter_s < 0.0 or not max_rate > 0.0 or deadband < 0.0):
+            raise ValueError("LateralPlacement: need com_height > 0, gain, limit, min_width, "
+                             "filter_s and deadband >= 0, freeze in (0, 1] and max_rate > 0")
         self.omega = math.sqrt(GRAVITY / com_height)
         self.gain, self.limit, self.freeze, self.min_width = gain, limit, freeze, min_width
         self.filter_s, self.max_rate, self.deadband = filter_s, max_rate, deadband
