@@ -48,10 +48,9 @@ class ComTask(Task):
             raise WblError("CoM feedback limit must be > 0 (inf: none) per axis")
         self._limit = lim
 
-    def desired_acceleration(self, kin: RobotKinematics) -> np.ndarray:
-        fb = self.kp * self.compute_error(kin) + self.kd * self.compute_velocity_error(kin)
-        np.clip(fb, -self._limit, self._limit, out=fb)
-        return self.reference_acceleration() + fb
+    def feedback(self, kin: RobotKinematics) -> np.ndarray:
+        """The PD feedback, saturated at the feedback limit (k,)."""
+        return np.clip(super().feedback(kin), -self._limit, self._limit)
 
     @property
     def target(self) -> np.ndarray:

@@ -108,13 +108,13 @@ class Task(abc.ABC):
     def reference_acceleration(self) -> np.ndarray:
         """Feed-forward task acceleration :math:`a_{ref}` (k,)."""
 
+    def feedback(self, kin: RobotKinematics) -> np.ndarray:
+        """The PD feedback :math:`K_p e + K_d \\dot e` (k,)."""
+        return self.kp * self.compute_error(kin) + self.kd * self.compute_velocity_error(kin)
+
     def desired_acceleration(self, kin: RobotKinematics) -> np.ndarray:
         """:math:`a^* = a_{ref} + K_p e + K_d \\dot e` (k,)."""
-        return (
-            self.reference_acceleration()
-            + self.kp * self.compute_error(kin)
-            + self.kd * self.compute_velocity_error(kin)
-        )
+        return self.reference_acceleration() + self.feedback(kin)
 
     def compute_qp_objective(self, kin: RobotKinematics) -> Objective:
         """Objective(A = J, b = a* − J̇ν, weight)."""
