@@ -213,7 +213,11 @@ class ScenarioDriver:
         grasp_enabled: the PM grasp constraint (False: the test that shows the crack run
             falls without it).
         foot_placement: the swing foot's lateral landing follows the CoM's lateral error
-            (:class:`LateralPlacement`); False: the plan's footholds.
+            (:class:`LateralPlacement`); False (default): the plan's footholds. Off by default:
+            with the walking gains' lateral CoM feedback limit it failed the fixed-command
+            human_flat run to the end in 3 of 4 hash seeds (an upper arm on the left rail,
+            CoM RMS 12 cm), while either one alone passes; over random_50 draws 0-15 the runs
+            reach 99 steps with both, 82 with the limit alone, 87 with the placement alone.
     """
 
     def __init__(
@@ -233,7 +237,7 @@ class ScenarioDriver:
         waits: Mapping[int, float] | None = None,
         plan_treads: Sequence[Tread] | None = None,
         grasp_enabled: bool = True,
-        foot_placement: bool = True,
+        foot_placement: bool = False,
     ) -> None:
         if scene.handles and not _has_grasp_model(scene):
             scene = grasp_model(scene)
