@@ -230,8 +230,8 @@ rise = 0.0
 @pytest.mark.sim
 def test_huge_drop_step_braces_on_the_rail(tmp_path: Path) -> None:
     """Step 1 (hd, lh_af): the fore (left) hand braces on the upper tread's rail just ahead
-    of the stance foot (:data:`~wbl_mujoco.phase_space.limbs.BRACE_OFFSETS`) and lets go at
-    :data:`~wbl_mujoco.phase_space.limbs.BRACE_RELEASE` of the step; the stance foot lifts its
+    of the stance foot (:data:`~wbl_mujoco.phase_space.limbs.BRACE_OFFSETS`) and lets go
+    after :data:`~wbl_mujoco.phase_space.limbs.BRACE_HOLD_S`; the stance foot lifts its
     heel at its dorsiflexion limit (:mod:`~wbl_mujoco.control.heel_off`). Before both, the reach
     to the lower tread's rail tipped the torso 30 deg before the touch."""
     path = tmp_path / "hd_first.toml"

@@ -12,7 +12,14 @@ import pytest
 from phase_fixtures import STOP, E, cmd, cracked, flat, make_treads, mixed
 from scipy.optimize import brentq
 
-from wbl_mujoco.phase_space import KeyframeGrid, PlanError, PlannerParams, StepCommand, plan_steps
+from wbl_mujoco.phase_space import (
+    KeyframeGrid,
+    PlanError,
+    PlannerParams,
+    StepCommand,
+    limbs,
+    plan_steps,
+)
 from wbl_mujoco.phase_space.mode import HYP, eval_piece
 from wbl_mujoco.phase_space.walks import plan_walks
 from wbl_mujoco.spec.vocabulary import Keyframe, Mode, SysAction
@@ -204,6 +211,21 @@ def test_mmcm_contact_forces_lie_inside_their_cones(plan) -> None:
         # constant vertical CoM acceleration over the step
         z_acc = [plan.com(t)[2][2] for t in np.linspace(st.t_start, st.t_end, 9)[1:-1]]
         assert np.ptp(z_acc) < 1e-9
+
+
+def test_a_huge_drops_brace_lets_go_after_its_hold(plan) -> None:
+    """The fore hand of a huge drop (lh_af) braces from the start of the step's curve for
+    BRACE_HOLD_S, or BRACE_RELEASE of the curve when that is shorter, then stands free."""
+    drops = [s for s in plan.steps if s.command.s is SysAction.LH_AF]
+    assert drops
+    for st in drops:
+        hands = [c for c in plan.contact_schedule
+                 if c.limb.endswith("_hand") and c.t0 == pytest.approx(st.t_start)]
+        assert len(hands) == 1, hands
+        curve = st.t_end - st.t_start
+        hold = min(limbs.BRACE_HOLD_S, limbs.BRACE_RELEASE * curve)
+        assert hands[0].t1 - hands[0].t0 == pytest.approx(hold)
+        assert not any(plan.sample(hands[0].t1 + 1e-6).contacts[2:])
 
 
 def _energy(p) -> float:

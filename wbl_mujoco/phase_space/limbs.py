@@ -43,12 +43,30 @@ stop right after a launch at 0.33 m (see :func:`build_limbs`, ``entry``)."""
 
 
 BRACE_RELEASE = 0.75
-"""A huge drop's brace (``*_af``) holds the rail over this fraction of its MMCM step's curve,
-then the stance foot carries the rest alone (the MMCM law is the pendulum over that foot, the
-hand only shares the load). Its point lies just ahead of the stance foot on that foot's rail
-(:data:`BRACE_OFFSETS`): by the end of the step the CoM has passed it, and a hand held to the
-switch folds the arm onto the rail (measured: elbow at -2.59 of -2.6 rad, the forearm on the
-rail 0.03 s before the switch)."""
+"""A huge drop's brace (``*_af``) holds the rail for at most this fraction of its MMCM step's
+curve (and at most :data:`BRACE_HOLD_S`), then the stance foot carries the rest alone (the
+MMCM law is the pendulum over that foot, the hand only shares the load). Its point lies just
+ahead of the stance foot on that foot's rail (:data:`BRACE_OFFSETS`): by the end of the step
+the CoM has passed it, and a hand held to the switch folds the arm onto the rail (measured:
+elbow at -2.59 of -2.6 rad, the forearm on the rail 0.03 s before the switch)."""
+
+BRACE_HOLD_S = 0.5
+"""Longest brace [s] from the start of a huge drop's curve. Released at a fixed share of the
+curve, no share served both huge drops measured (2-4 perturbed starts each):
+
+- paper_fig6 step 6 (keyframe 0.4 m/s, a 1.0 s curve): released at 0.75 the hand's departure
+  (0.4 s) runs into the step's last part, where the stance heel lifts and the swing foot
+  reaches 0.15 m down. The departure then carries the largest QP cost (1e4-5e4), the CoM task
+  misses its acceleration by 4-9 m/s², and the pelvis rolls at up to 1.2 rad/s at the
+  touchdown; that roll becomes 0.12 m/s of lateral CoM velocity on landing, the CoM crosses the
+  new stance foot's outer edge and an arm hits the rail in step 7. Lateral CoM error 0.2 s into
+  the stop that follows: 0.16-0.18 m at 0.75, 0.13 m at 0.6 (an arm on the rail in step 6 or
+  7), 0.04-0.05 m at 0.5, 0.02 m at 0.4.
+- tests/gate/huge_drop.toml (keyframe 0.6 m/s, a 0.8 s curve): at 0.4 or 0.5 the free left
+  forearm comes down on the upper tread's rail at the end of the step (1.78-1.86 s; 0 of 4
+  starts pass at 0.4, 0 of 2 at 0.5); at 0.6 (2 of 2) and 0.75 the gate passes.
+
+Both are served by the same hold, about 0.5 s (fig6: 0.5 of its curve; the gate: 0.63)."""
 
 BRACE_OFFSETS = (0.05, 0.2, 0.35)
 """Brace points tried for ``*_af`` [m], ahead of the stance foothold, in this order. The
@@ -267,7 +285,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             offsets = PUSH_OFFSETS if cmd.s is SysAction.LH_AH else BRACE_OFFSETS
             t_rel = st.t_out
             if cmd.s is SysAction.LH_AF:
-                t_rel = st.t_curve + BRACE_RELEASE * (st.t_out - st.t_curve)
+                t_rel = st.t_curve + min(BRACE_HOLD_S, BRACE_RELEASE * (st.t_out - st.t_curve))
             best: tuple | PlanError | None = None
             for h, dx in [(h, dx) for h in (first, 1 - first) for dx in offsets]:
                 xh = lay.X[k] + dx
