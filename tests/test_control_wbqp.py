@@ -242,3 +242,28 @@ def test_joint_limit_braking_is_softened_before_relaxing(setup, monkeypatch):
     monkeypatch.setattr(WholeBodyQP, "_drop_box", lambda self: (False, "disabled", 0))
     strict = make()
     assert not strict.solve(kin, _tasks(robot, kin)).ok and strict.failures == 1
+
+
+def _corner_normals(res, feet) -> np.ndarray:
+    return np.concatenate([res.forces[c.name].reshape(-1, 3) @ c.normal for c in feet])
+
+
+def test_corner_floor_presses_every_sole_corner(setup):
+    """set_corner_fmin raises the least normal force of every sole corner (a stop's closed foot
+    kept pressed) and None restores each contact's own floor."""
+    robot, index, kin, corners = setup
+    feet = _feet(robot, corners, mu=0.7, fmin=2.0)
+    qp = WholeBodyQP(robot.model.nv, feet, index.ctrl_low, index.ctrl_high)
+    qp.set_force_reference(kin.mass)
+    tasks = _tasks(robot, kin, (0.0, 0.06, 0.0))
+    free = _corner_normals(qp.solve(kin, tasks), feet)
+    assert free.min() < 20.0, free
+    qp.set_corner_fmin(40.0)
+    res = qp.solve(kin, tasks)
+    assert res.ok and res.fallback is None, res.status
+    pressed = _corner_normals(res, feet)
+    assert pressed.min() >= 40.0 - 1e-3, pressed
+    assert pressed.sum() == pytest.approx(free.sum(), rel=0.05)  # the same weight, spread
+    qp.set_corner_fmin(None)  # the contacts' own bounds again (the warm start may stay put)
+    own = np.concatenate([c.force_inequalities()[1] for c in feet])
+    np.testing.assert_array_equal(qp._l[:own.size], own)

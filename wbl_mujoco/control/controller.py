@@ -188,6 +188,9 @@ class WholeBodyController:
         self.joint_reference: JointReference | None = None
         self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
         self._hand_hold: list[FrameReference | None] = [None, None]
+        self.corner_fmin: float | None = None
+        """Floor [N] of every sole corner's normal force in the QP (None: ``gains.corner_fmin``;
+        :meth:`WholeBodyQP.set_corner_fmin`)."""
         self._torso_rotation = np.eye(3)
         self._tick = 0
         self._last_tau = np.zeros(nv - 6)
@@ -430,7 +433,9 @@ class WholeBodyController:
         self.kin.update(q, v)
         self._update_heel_off()
         tasks = self._set_targets(refs, self.joint_reference)
-        result = self.qp.solve(self.kin, tasks)
+        qp = self.qp
+        qp.set_corner_fmin(self.corner_fmin)
+        result = qp.solve(self.kin, tasks)
         tau = self.index.write_ctrl(data, result.tau)
         self._last_tau = tau
         return ControlInfo(

@@ -86,6 +86,7 @@ from wbl_mujoco.control.walk_tuning import (
     PUSH_TORSO_WEIGHT,
     SETTLE_S,
     STOP_COM_HEIGHT,
+    STOP_CORNER_FMIN,
     STOP_PELVIS_GAINS,
     SWING_HAND,
     SWING_MAX_S,
@@ -622,9 +623,10 @@ class ScenarioDriver:
         self._blend = (old, tau)
 
     def _stop_pelvis(self, tau: float, k: int) -> None:
-        """Level the pelvis firmly (:data:`STOP_PELVIS_GAINS`) from the closing swing of the
-        final stop on and, in a stop inside the walk, from its closing swing until its
-        relaunch (:meth:`StopPosture.firm`); the walking gains elsewhere."""
+        """Level the pelvis firmly (:data:`STOP_PELVIS_GAINS`) and press every sole corner with
+        at least :data:`STOP_CORNER_FMIN` from the closing swing of the final stop on and, in a
+        stop inside the walk, from its closing swing until its relaunch
+        (:meth:`StopPosture.firm`); the walking gains elsewhere."""
         sp = self.stop_posture
         stop = sp is not None and sp.firm(tau, k)
         if stop == self._pelvis_stop:
@@ -635,6 +637,7 @@ class ScenarioDriver:
         task = self.controller.pelvis_task
         task.set_weight(w)
         task.set_gains(kp, kd)
+        self.controller.corner_fmin = STOP_CORNER_FMIN if stop else None
 
     def _heel_off_feet(self, k_local: int) -> tuple[bool, bool]:
         """The stance foot of walk step ``k_local`` may lift its heel when the step goes down

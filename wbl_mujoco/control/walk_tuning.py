@@ -136,6 +136,14 @@ STOP_COM_HEIGHT = 0.80
 (:class:`~wbl_mujoco.control.feedback.StopPosture`); None in :class:`ScenarioDriver` keeps
 the plan's walking height."""
 
+STOP_CORNER_FMIN = 10.0
+"""Least normal force [N] of each sole corner in the QP over a stop's hold (the walking floor
+is ``gains.corner_fmin``, 2 N): a stop inside the walk keeps the CoM over its stance foot
+(``PlannerParams.stop_inside``), and the QP then leaves the closed foot at the floor. At 2 N
+per corner that foot chattered on its tread (one to four corners off for 1 ms at a time) and
+over the 5.2 s stop before the human of paper_fig6 the contact monitor counted 0.086-0.093 s
+with one foot down (step 8, tolerance 0.05 s); at 10 N: 0.009 s."""
+
 STOP_PELVIS_GAINS = (20.0, 100.0, 20.0)
 """QP weight, kp [1/s²], kd [1/s] of the pelvis orientation task (level, the torso's heading)
 from the closing swing of the final stop on, firmer than the walking one

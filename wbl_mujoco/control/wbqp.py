@@ -107,6 +107,7 @@ class WholeBodyQP:
         self.n_in = n_force_in + self.nj
         self.force_weight = float(force_weight)
         self.acc_regularisation = float(acc_regularisation)
+        self.corner_fmin: float | None = None  # the contacts' own floors (set_corner_fmin)
 
         self._h = np.zeros((self.n, self.n))
         self._g = np.zeros(self.n)
@@ -118,10 +119,13 @@ class WholeBodyQP:
         self._jf = np.zeros((self.nf, nv))
         self._f_ref = np.zeros(self.nf)
         self._force_slices: list[slice] = []
+        self._normal_rows: list[tuple[np.ndarray, float]] = []  # (rows, the contact's fmin)
         row, col = 0, nv
         for c in self.contacts:
             cf, lo, hi = c.force_inequalities()
             k = cf.shape[0]
+            if isinstance(c, SurfaceContact):  # per corner 5 pyramid rows, the normal last
+                self._normal_rows.append((row + 4 + 5 * np.arange(c.corners.shape[0]), c.fmin))
             self._c[row : row + k, col : col + c.force_dim] = cf
             self._l[row : row + k] = lo
             self._u[row : row + k] = hi
@@ -167,6 +171,15 @@ class WholeBodyQP:
             if isinstance(c, SurfaceContact) and corners:
                 per = mass * gravity / corners
                 self._f_ref[sl] = np.tile(per * c.normal, c.corners.shape[0])
+
+    def set_corner_fmin(self, fmin: float | None) -> None:
+        """Least normal force [N] of every surface contact's corners (None: each contact's
+        own ``fmin``): a floor that keeps a lightly loaded sole pressed on its tread."""
+        if fmin == self.corner_fmin:
+            return
+        for rows, own in self._normal_rows:
+            self._l[rows] = own if fmin is None else fmin
+        self.corner_fmin = fmin
 
     def set_previous_torques(self, tau: npt.ArrayLike) -> None:
         """Torques used by the fallback when the first solve of this QP fails."""
