@@ -83,8 +83,9 @@ def test_crack_is_a_hole_with_a_handle_above(fig6) -> None:
     fig6.reset(d)
     for h in fig6.handles:
         t, before = sc.treads[h.tread], sc.treads[h.tread - 1]
+        low = min(before.height, sc.treads[h.tread + 1].height)  # crack 2 lands 0.05 m lower
         site = d.site(h.body).xpos
-        np.testing.assert_allclose(site, [t.x_center, 0.0, before.height + HANDLE_HEIGHT])
+        np.testing.assert_allclose(site, [t.x_center, 0.0, low + HANDLE_HEIGHT])
         # a vertical ray at the gap centre from tread level passes the hole down to the pit
         gid = np.zeros(1, np.int32)
         dist = mujoco.mj_ray(m, d, np.array([t.x_center, 0.3, before.height + 0.5]),

@@ -5,9 +5,10 @@ to place the props the modes need; the planner reads them through :class:`Planne
 
 Ceiling handle (PM, the swing over a cracked tread): a horizontal bar along y, centred at
 x = gap centre (the cracked tread's ``x_center``), y = 0, at height
-z = ``height`` of the tread before the gap + :data:`HANDLE_HEIGHT`. With the nominal CoM height
-0.88 m the hand-to-CoM pendulum length is 1.95 - 0.88 = 1.07 m, omega_PM = sqrt(g / 1.07)
-= 3.03 rad/s; the bar spans |y| <= :data:`HANDLE_HALF_WIDTH` so either hand reaches it.
+z = ``height`` of the lower of the treads before and after the gap + :data:`HANDLE_HEIGHT`
+(see :mod:`wbl_mujoco.world.handle`). With the nominal CoM height 0.88 m the hand-to-CoM
+pendulum length is 1.95 - 0.88 = 1.07 m, omega_PM = sqrt(g / 1.07) = 3.03 rad/s; the bar
+spans |y| <= :data:`HANDLE_HALF_WIDTH` so either hand reaches it.
 
 Side rails (MMCM, huge rise/drop): a rail on each side at y = +/- :data:`RAIL_Y` whose top
 surface follows the treads at :data:`RAIL_HEIGHT` above the tread below it. The hand pushes
@@ -17,7 +18,7 @@ down on its top (contact normal +z in the world frame).
 from __future__ import annotations
 
 GRAVITY = 9.81  # [m/s^2]
-HANDLE_HEIGHT = 1.95  # [m] above the tread before the gap
+HANDLE_HEIGHT = 1.95  # [m] above the lower tread around the gap
 # 2.0 was at the robot's reach: standing on straight legs at the edge (sole centre 0.14 m behind
 # it), the closed loop brought the grasp site to 2.067 m, 3.3 cm from the bar axis 0.3 m beyond
 # the edge, just outside the 3 cm grasp radius (stair_crack, measured); 1.95 leaves 2 cm.

@@ -1,7 +1,13 @@
 """Ceiling handles above cracked treads (the PM swing of DESIGN.md section 3).
 
 For a crack at tread i a static body ``handle_<i>`` sits at the grasp point: x at the gap's
-centre, y = 0, z = (height of the tread before the gap) + :data:`HANDLE_HEIGHT`. It carries a
+centre, y = 0, z = (height of the lower of the treads before and after the gap) +
+:data:`HANDLE_HEIGHT`. Over a landing tread below the take-off one, a handle at HANDLE_HEIGHT
+above the take-off tread leaves the far tread out of the straight legs' reach: the pendulum
+brings the CoM back up to its lift-off height at the far side, and in paper_fig6's second swing
+(landing 0.05 m lower) the feet touched only at the turning point, 1.05 s after the lift-off
+(0.83 s in the first swing), the CoM at rest 0.96 m above the tread, and the robot fell back
+towards the gap. It carries a
 horizontal bar along y (geom ``handle_bar_<i>``, radius :data:`HANDLE_RADIUS`) and the site
 ``handle_<i>`` at the bar's centre, hung from a ceiling slab by two rods. Two inactive
 ``connect`` equalities per handle, ``grasp_<i>_left`` / ``grasp_<i>_right``, join the robot's
@@ -20,7 +26,7 @@ from wbl_mujoco.world.scenario import Scenario
 from wbl_mujoco.world.staircase import CORRIDOR_HALF_WIDTH, base_height
 
 # One definition shared with the phase-space planner (wbl_mujoco.phase_space.geometry):
-# HANDLE_HEIGHT [m], bar axis above the tread before the gap (the robot's grasp site at full
+# HANDLE_HEIGHT [m], bar axis above the lower tread around the gap (the robot's grasp site at full
 # upward stretch reaches about 2.0-2.1 m above its soles); HANDLE_HALF_LENGTH [m], bar extent
 # along y (both hands, y = +-0.24 at home, fit); HANDLE_RADIUS [m].
 HANDLE_HEIGHT = geo.HANDLE_HEIGHT
@@ -59,8 +65,10 @@ def handle_placements(scenario: Scenario) -> tuple[HandlePlacement, ...]:
     for t in scenario.treads:
         if t.crack:
             before = scenario.treads[t.index - 1]
+            nxt = scenario.treads[min(t.index + 1, len(scenario.treads) - 1)]
+            low = min(before.height, nxt.height)  # HANDLE_HEIGHT above the lower tread
             out.append(HandlePlacement(t.index, handle_name(t.index),
-                                       (t.x_center, 0.0, before.height + HANDLE_HEIGHT)))
+                                       (t.x_center, 0.0, low + HANDLE_HEIGHT)))
     return tuple(out)
 
 
