@@ -141,10 +141,10 @@ STOP_CORNER_FMIN = 10.0
 is ``gains.corner_fmin``, 2 N), and through the swing that follows the stop at a gap's edge
 (its phases with feet down; the driver sets the floor in its walks only): a stop inside the
 walk keeps the CoM over its stance foot (``PlannerParams.stop_inside``), and the QP then
-leaves the closed foot at the floor. At 2 N
-per corner that foot chattered on its tread (one to four corners off for 1 ms at a time) and
-over the 5.2 s stop before the human of paper_fig6 the relation monitor counted 0.086-0.093 s
-with one foot down (step 8, tolerance 0.05 s); at 10 N: 0.009-0.028 s."""
+leaves the closed foot at the floor. At 2 N per corner that foot chattered on its tread (one
+to four corners off for 1 ms at a time), and over the 5.2 s stop before the human of
+paper_fig6 the relation monitor counted 0.086-0.093 s with one foot down (step 8, tolerance
+0.05 s); at 10 N: 0.009-0.028 s."""
 
 STOP_PELVIS_GAINS = (20.0, 100.0, 20.0)
 """QP weight, kp [1/s²], kd [1/s] of the pelvis orientation task (level, the torso's heading)
