@@ -60,6 +60,19 @@ the vertical blend over the whole departure: the left hand, 4 cm behind its late
 came down on rail_left_7 again 0.2 s after the release (92 N, unscheduled)."""
 
 
+APPROACH_LIFT = 0.15
+"""h [m]: the approaching hand rises this far over the straight move to the push point. At 0.3
+the hand climbed to shoulder height with the elbow trailing low behind it, and coming down on
+the rail the forearm touched it first: paper_fig6 step 10, the approach of step 11's push, the
+first violation in 3 of 4 perturbed starts (``scripts/perturbed_starts.py``); with 0.15 (and
+:data:`TOUCH_DESCENT`) in 0 of 4, the huge_drop gate 4 of 4."""
+
+TOUCH_DESCENT = 0.3
+"""[m/s] the waiting hand's descent onto the rail until MuJoCo reports the touch. With the
+lower :data:`APPROACH_LIFT` and 0.1 m/s the touch came late and step 11's contact set failed
+(0.055 s without the hand, tolerance 0.05 s, 2 of 2); at 0.3 m/s 0.000-0.001 s."""
+
+
 @dataclass(frozen=True)
 class PushContact:
     """A planned hand push: hand (0 left, 1 right) on ``point`` [m] (world) for plan time
@@ -137,7 +150,8 @@ class HandPushGate:
     """
 
     def __init__(self, pushes: Sequence[PushContact], box: HandBox, press: float = 0.01,
-                 lift: float = 0.3, approach_s: float = 0.4, descent: float = 0.1,
+                 lift: float = APPROACH_LIFT, approach_s: float = 0.4,
+                 descent: float = TOUCH_DESCENT,
                  max_press: float = 0.04, depart_lift: float = 0.1) -> None:
         if approach_s <= 0.0 or descent < 0.0 or max_press < 0.0:
             raise WblError("HandPushGate: need approach_s > 0, descent >= 0, max_press >= 0")
