@@ -25,9 +25,15 @@ import numpy as np
 import pytest
 
 from wbl_mujoco.control.driver import ScenarioDriver, scene_obstacles
+from wbl_mujoco.control.hand_push import HandPushGate, PushContact
 from wbl_mujoco.control.ik import BoxObstacle, ReferenceIK
-from wbl_mujoco.control.references import CoMReference, FrameReference, TaskReferences
-from wbl_mujoco.control.walk_tuning import ARM_POSTURE_WEIGHTS
+from wbl_mujoco.control.references import (
+    CoMReference,
+    FrameReference,
+    SupportSet,
+    TaskReferences,
+)
+from wbl_mujoco.control.walk_tuning import ARM_POSTURE_WEIGHTS, PUSH_HAND_WEIGHT, PUSH_TORSO_WEIGHT
 from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
 from wbl_mujoco.robot.model import ARM_JOINTS, JOINT_NAMES, SIDES, SOLE_SITES
 from wbl_mujoco.world.parse import load_scenario
@@ -167,3 +173,31 @@ def test_human_appears_arms_stay_off_the_rails_and_hang_in_the_final_hold() -> N
     assert clearance[0] > 0.03, clearance
     home = np.array([0.0, 0.08, 0.0, -0.3, 0.0, -0.08, 0.0, -0.3])
     assert np.max(np.abs(final[0] - home)) < 0.2, final[0]
+
+
+def test_a_replan_that_drops_every_push_restores_the_walking_weights(
+        driver: ScenarioDriver) -> None:
+    """Near a planned push the torso is firm, the pushing arm's posture free and its hand task
+    firm; a new plan without pushes (a stop replanned before a huge drop's brace) puts the
+    walking weights back at once."""
+    ctl = driver.controller
+    support = SupportSet(left_foot=True, right_foot=True)
+    refs = TaskReferences(com=CoMReference(np.zeros(3)))
+    saved = driver.push_gate
+    try:
+        driver.push_gate = HandPushGate([PushContact(1, 1.0, 1.5, (0.5, -0.4, 0.9))],
+                                        driver.hand_box)
+        driver._gate_hands(1.2, support, refs, (False, False), 1e-3)
+        assert np.allclose(ctl.torso_task.weight, PUSH_TORSO_WEIGHT)
+        assert np.allclose(ctl.hand_tasks[1].weight, PUSH_HAND_WEIGHT)
+        assert np.allclose(ctl.posture_task.weight[_arm("right")],
+                           ctl.gains.posture_weight)
+        driver.push_gate = HandPushGate([], driver.hand_box)
+        driver._gate_hands(1.2, support, refs, (False, False), 1e-3)
+        assert np.allclose(ctl.torso_task.weight, ctl.gains.torso_weight)
+        assert np.allclose(ctl.hand_tasks[1].weight, ctl.gains.hand_weight)
+        assert np.allclose(ctl.posture_task.weight[_arm("right")],
+                           list(ARM_POSTURE_WEIGHTS.values()))
+        assert not any(ctl.ik.hands_exempt)
+    finally:
+        driver.push_gate = saved

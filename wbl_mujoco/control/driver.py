@@ -693,10 +693,16 @@ class ScenarioDriver:
         gate; without it, on the plan's clock); the free hand's reference approaches and leaves
         a push from above. Other hand contacts (the PM grasp) pass unchanged."""
         pg = self.push_gate
+        ctl = self.controller
         if not pg.pushes:
+            # the walking weights: a replan may have dropped the push they were set for
+            ctl.torso_task.set_weight(ctl.gains.torso_weight)
+            self._set_arm_weights((True, True))
+            for i in range(2):
+                ctl.ik.exempt_hand(i, False)
+                ctl.hand_tasks[i].set_weight(ctl.gains.hand_weight)
             return support, refs
         flags, normals, hands = list(support.hands), list(support.hand_normals), list(refs.hands)
-        ctl = self.controller
         near = [pg.near(i, tau) for i in range(2)]
         firm = any(pg.near(i, tau, PUSH_TORSO_LEAD, PUSH_TORSO_TAIL) for i in range(2))
         ctl.torso_task.set_weight(PUSH_TORSO_WEIGHT if firm else ctl.gains.torso_weight)
