@@ -574,7 +574,8 @@ class ScenarioDriver:
         targets = SwingTargets(
             pivot=np.asarray(handle.pos, dtype=np.float64), handle=gap.index,
             landing=landing, com_rest=com_rest, gap=(gap.x_start, gap.x_end),
-            floor=max(before.height, after.height))
+            floor=max(before.height, after.height),
+            apex_velocity=float(self.grid.value(cmd.q)[0]))
         self._arm_free = None  # the walking arm weights come back at the release
         self._released = False
         self.swing = PendulumSwing(ctl, self._grasp if self.grasp_enabled else None,

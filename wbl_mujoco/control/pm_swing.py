@@ -11,7 +11,9 @@ pendulum of length :math:`L = \|c_0 - p_h\|`
 .. math:: \ddot\theta = -\frac{g}{L}\sin\theta, \quad
           c = p_h + L\,(\sin\theta, 0, -\cos\theta),
 
-started at rest from the CoM at lift-off: with the arm straight the grasp carries the load in
+started from the CoM's state at lift-off (the settle brings the CoM to the lead behind the
+handle whose energy gives the PM keyframe's apex velocity, :func:`lift_lead`, and the feet lift
+off once the energy is down to it): with the arm straight the grasp carries the load in
 tension, which the one arm can; the paper's linear PM keeps the CoM on a line, which needs the
 handle-to-CoM distance to shrink by about 10 cm under the full weight, a one-arm pull-up that
 the 60 N m elbow cannot give (measured in session 1, see :class:`~.handle_swing.HandleSwing`).
@@ -53,6 +55,24 @@ LATE_DESCENT = 0.3  # [m/s] a foot not down at its planned touchdown keeps going
 GRASP_COM_AHEAD, GRASP_COM_Y = 0.075, -0.015  # [m] grasping pose's CoM x ahead of the soles'
 # centre and its y (leaning forward on straight legs toward the handle)
 TOUCH_AFTER = 0.6  # a swing foot may join the support after this fraction of the half period
+APEX_EXCESS = 0.05
+"""[m/s] by which the closed loop's CoM passes under the handle faster than the rigid pendulum
+from its lift-off state: the lift-off aims the pendulum at the keyframe's apex velocity less
+this. Measured on paper_fig6's two swings lifted from rest: 1.100 m/s for 1.054, 1.202 for
+1.174; with this lift-off 1.057 for 1.049 and 1.091 for 1.052 (the cell is [1.0, 1.2])."""
+LIFT_SHIFT_MAX = 0.05  # [m] largest CoM x shift of the settle toward the lift-off point
+
+
+def lift_lead(drop: float, apex_velocity: float) -> float:
+    r"""Horizontal CoM lead [m] behind the handle from which the rigid pendulum, released at
+    rest, passes under the handle at ``apex_velocity`` [m/s], the CoM hanging ``drop`` [m]
+    below the handle at the lift-off.
+
+    Energy from rest: :math:`v^2 = 2 g (L - \text{drop})`, so :math:`L = \text{drop} + v^2 /
+    2g` and the lead is :math:`\sqrt{L^2 - \text{drop}^2}`.
+    """
+    length = drop + apex_velocity * apex_velocity / (2.0 * GRAVITY)
+    return math.sqrt(max(length * length - drop * drop, 0.0))
 
 
 SWING_GAINS = ControllerGains(hand_weight=10.0)
@@ -84,17 +104,27 @@ class Pendulum:
     @classmethod
     def from_rest(cls, pivot: np.ndarray, com: np.ndarray, dt: float = 1e-3) -> Pendulum:
         """The swing from rest at CoM ``com`` to its turning point on the other side."""
+        return cls.from_state(pivot, com, np.zeros(3), dt)
+
+    @classmethod
+    def from_state(cls, pivot: np.ndarray, com: np.ndarray, com_velocity: np.ndarray,
+                   dt: float = 1e-3) -> Pendulum:
+        """The swing from CoM ``com`` [m] moving at ``com_velocity`` [m/s] (its part along the
+        circle about ``pivot`` in the x-z plane) to the turning point beyond the handle."""
         d = np.asarray(com, dtype=np.float64) - pivot
         length = float(math.hypot(d[0], d[2]))
         theta0 = float(math.atan2(d[0], -d[2]))
         if abs(theta0) < 1e-3:
-            raise WblError("swing: the CoM is already under the handle (no swing from rest)")
+            raise WblError("swing: the CoM is already under the handle (no swing to make)")
+        vel = np.asarray(com_velocity, dtype=np.float64)
+        # tangent of the circle at theta: d(pos)/d(theta) / L = (cos, sin) in (x, z)
+        theta_d0 = float(vel[0] * math.cos(theta0) + vel[2] * math.sin(theta0)) / length
         w2 = GRAVITY / length
 
         def f(y: np.ndarray) -> np.ndarray:
             return np.array([y[1], -w2 * math.sin(y[0])])
 
-        ys, y = [np.array([theta0, 0.0])], np.array([theta0, 0.0])
+        ys, y = [np.array([theta0, theta_d0])], np.array([theta0, theta_d0])
         direction = -math.copysign(1.0, theta0)
         for _ in range(int(10.0 / dt)):
             k1 = f(y)
@@ -103,12 +133,23 @@ class Pendulum:
             k4 = f(y + dt * k3)
             y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
             ys.append(y)
-            if y[1] * direction <= 0.0:  # the turning point on the far side
+            if y[1] * direction <= 0.0 and y[0] * direction > 0.0:  # the far turning point
                 break
         arr = np.array(ys)
         th = arr[:, 0]
         return cls(np.asarray(pivot, dtype=np.float64).copy(), length, theta0,
                    dt * np.arange(len(arr)), th, arr[:, 1], -w2 * np.sin(th))
+
+    @staticmethod
+    def energy(pivot: np.ndarray, com: np.ndarray, com_velocity: np.ndarray) -> float:
+        """Energy per unit mass [m^2/s^2] of the CoM on the circle about ``pivot`` (x-z plane):
+        g times its height above the circle's lowest point plus half its tangential speed
+        squared. The apex speed of the swing from there is sqrt(2 E)."""
+        d = np.asarray(com, dtype=np.float64) - pivot
+        length = float(math.hypot(d[0], d[2]))
+        theta = math.atan2(d[0], -d[2])
+        v_t = float(com_velocity[0] * math.cos(theta) + com_velocity[2] * math.sin(theta))
+        return GRAVITY * (length + float(d[2])) + 0.5 * v_t * v_t
 
     @property
     def duration(self) -> float:
@@ -139,7 +180,11 @@ class SwingTimes:
 
     Attributes:
         reach: hand from its start to the handle (min-jerk).
-        settle: grasped, feet still down, before lift-off.
+        settle: grasped, feet still down, before lift-off (at most).
+        settle_min: the least settle: with a keyframe apex to aim at
+            (:attr:`SwingTargets.apex_velocity`), the feet lift off as soon as the CoM's
+            pendulum energy has come down to the keyframe's (after this), and from the CoM's
+            state then (moving or not).
         touchdown: the swing feet land at this fraction of the pendulum's half period (before
             its turning point, so the CoM still moves toward the far tread).
         hold: feet landed, hand still holding (the CoM keeps its touchdown velocity toward a
@@ -151,6 +196,7 @@ class SwingTimes:
 
     reach: float = 0.6
     settle: float = 0.3
+    settle_min: float = 0.1
     touchdown: float = 0.85
     hold: float = 0.1
     recover: float = 1.2
@@ -185,6 +231,10 @@ class SwingTargets:
         rest_height: CoM height above the far tread at the end when ``com_rest`` is None.
         gap: (x_start, x_end) of the gap (the min foot clearance is measured over it).
         floor: height of the higher of the two treads around the gap.
+        apex_velocity: the PM keyframe's apex velocity [m/s]: over the settle the CoM moves to
+            the lift-off lead (:func:`lift_lead`) that gives it, less :data:`APEX_EXCESS`
+            (at most :data:`LIFT_SHIFT_MAX`); None: it comes to rest where its velocity at the
+            grasp's closure takes it.
     """
 
     pivot: np.ndarray
@@ -195,6 +245,7 @@ class SwingTargets:
     rest_height: float = 0.92
     gap: tuple[float, float] = (math.nan, math.nan)
     floor: float = 0.0
+    apex_velocity: float | None = None
 
 
 @dataclass
@@ -389,8 +440,31 @@ class PendulumSwing:
         self._torso0 = data.xmat[self.index.torso_body].reshape(3, 3).copy()
         self._torso_swing = self._torso_lift = self._torso0
         self._com_hold = kin.com.copy()
+        self._com_lift, self._vcom_hold = self._com_hold, np.zeros(3)
         if self.grasp is not None:
             self.grasp.request(self.hand, self.targets.handle)
+
+    def _lift_point(self, com: np.ndarray) -> np.ndarray:
+        """Where the settle brings the CoM to rest [m], from ``com`` where it would stop: its x
+        at the lift-off lead of the keyframe's apex (:attr:`SwingTargets.apex_velocity`)."""
+        tg = self.targets
+        out = np.asarray(com, dtype=np.float64).copy()
+        if tg.apex_velocity is None:
+            return out
+        toward = math.copysign(1.0, float(tg.pivot[0] - com[0]))
+        lead = lift_lead(float(tg.pivot[2] - com[2]), tg.apex_velocity - APEX_EXCESS)
+        shift = float(tg.pivot[0]) - toward * lead - float(com[0])
+        out[0] += min(max(shift, -LIFT_SHIFT_MAX), LIFT_SHIFT_MAX)
+        return out
+
+    def _lift_energy_reached(self) -> bool:
+        """The CoM's pendulum energy is at most the keyframe apex's (less the excess)."""
+        tg = self.targets
+        if tg.apex_velocity is None:
+            return False
+        v = tg.apex_velocity - APEX_EXCESS
+        return Pendulum.energy(tg.pivot, self.ctl.kin.com,
+                               self.ctl.kin.com_velocity()) <= 0.5 * v * v
 
     def _enter(self, phase: SwingPhase, t: float) -> None:
         self.phase, self._t_phase = phase, t
@@ -411,10 +485,15 @@ class PendulumSwing:
                                        or (self.grasp is None and tau >= tm.reach)):
             self._enter(SwingPhase.SETTLE, t)
             self._com_hold = ctl.kin.com.copy()
+            self._vcom_hold = ctl.kin.com_velocity().copy()
+            self._com_lift = self._lift_point(self._com_hold + 0.5 * tm.settle
+                                              * self._vcom_hold)
             held = True
-        elif ph is SwingPhase.SETTLE and tau >= tm.settle:
+        elif ph is SwingPhase.SETTLE and (tau >= tm.settle or (
+                tau >= tm.settle_min and self._lift_energy_reached())):
             self._enter(SwingPhase.SWING, t)
-            self.pendulum = Pendulum.from_rest(tg.pivot, ctl.kin.com, ctl.timestep)
+            vcom = (ctl.kin.com_velocity() if tg.apex_velocity is not None else np.zeros(3))
+            self.pendulum = Pendulum.from_state(tg.pivot, ctl.kin.com, vcom, ctl.timestep)
             m.t_lift, m.com_lift = t, float(ctl.kin.com[0])
             self._lift_feet = data.site_xpos[idx.sole_sites].copy()
             self._feet_down = [False, False]
@@ -476,7 +555,7 @@ class PendulumSwing:
                 np.eye(3), TORSO_LEAN)))
             self._torso_swing = torso
         elif ph is SwingPhase.SETTLE:
-            com = CoMReference(self._com_hold)
+            com = hermite(self._com_hold, self._vcom_hold, self._com_lift, tm.settle, tau)
         elif ph is SwingPhase.SWING:
             assert self.pendulum is not None
             pend = self.pendulum

@@ -1,0 +1,58 @@
+"""The PM swing's pendulum: its energy, its start from a moving CoM, and the lift-off lead."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wbl_mujoco.control.pm_swing import Pendulum, lift_lead
+from wbl_mujoco.phase_space.geometry import GRAVITY
+
+PIVOT = np.array([3.0, 0.0, 2.28])
+
+
+def _com(lead: float, drop: float) -> np.ndarray:
+    return PIVOT + np.array([-lead, 0.0, -drop])
+
+
+@pytest.mark.parametrize("drop", [0.95, 1.0, 1.05])
+@pytest.mark.parametrize("apex", [0.9, 1.05, 1.2])
+def test_the_lift_lead_gives_the_apex_from_rest(drop: float, apex: float) -> None:
+    lead = lift_lead(drop, apex)
+    pend = Pendulum.from_rest(PIVOT, _com(lead, drop))
+    assert pend.apex_speed == pytest.approx(apex, abs=2e-3)
+    # a lower handle (smaller drop) needs a shorter lead for the same apex
+    assert lift_lead(drop - 0.05, apex) < lead
+
+
+def test_energy_is_the_apex_of_the_swing_from_there() -> None:
+    com = _com(0.34, 1.0)
+    for vel in (np.zeros(3), np.array([0.2, 0.05, -0.06]), np.array([-0.1, 0.0, 0.03])):
+        pend = Pendulum.from_state(PIVOT, com, vel)
+        assert pend.apex_speed == pytest.approx(
+            math.sqrt(2.0 * Pendulum.energy(PIVOT, com, vel)), abs=2e-3)
+    # at rest the energy is g times the height above the circle's lowest point
+    length = math.hypot(0.34, 1.0)
+    assert Pendulum.energy(PIVOT, com, np.zeros(3)) == pytest.approx(GRAVITY * (length - 1.0))
+
+
+def test_a_moving_start_swings_faster_and_sooner_than_from_rest() -> None:
+    com = _com(0.34, 1.0)
+    rest = Pendulum.from_rest(PIVOT, com)
+    moving = Pendulum.from_state(PIVOT, com, np.array([0.2, 0.0, 0.0]))
+    assert moving.theta_d[0] > 0.0 and rest.theta_d[0] == 0.0
+    assert moving.apex_speed > rest.apex_speed
+    assert moving.duration < rest.duration
+    # both end at the far turning point, past the handle
+    for pend in (rest, moving):
+        assert pend.theta[-1] > 0.0 and abs(pend.theta_d[-1]) < 0.02
+
+
+def test_a_start_moving_away_from_the_handle_still_swings_across() -> None:
+    com = _com(0.30, 1.0)
+    pend = Pendulum.from_state(PIVOT, com, np.array([-0.1, 0.0, 0.0]))
+    assert pend.theta[-1] > abs(pend.theta0)  # it first rises, then passes the handle
+    assert pend.apex_speed == pytest.approx(
+        math.sqrt(2.0 * Pendulum.energy(PIVOT, com, np.array([-0.1, 0.0, 0.0]))), abs=2e-3)
