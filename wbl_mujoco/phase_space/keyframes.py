@@ -24,7 +24,9 @@ travel in flight of *this* robot's swing. The paper's Fig. 7 has 1.7 m/s; a one-
 fixed arm length from the standing grasp at the gap's edge reaches sqrt(2 g L (1 - cos th0))
 (L about 1.0 m, th0 about 0.3 rad), and 1.7 m/s would need about 1.4 m/s of CoM speed at the
 grasp (the linear PM that gets it pulls the CoM up by about 10 cm on one arm, beyond the 60 N m
-elbow). Measured on stair_crack (closed loop, 1.95 m handle): 1.05-1.09 m/s, 0.61-0.62 m."""
+elbow). The swing lifts off at the pendulum energy of this apex (``control.pm_swing``).
+Measured on stair_crack (closed loop, 1.95 m handle): 1.074 m/s, 0.620 m; paper_fig6's two
+swings 1.057 m/s, 0.624 m and 1.086-1.091 m/s, 0.610-0.613 m."""
 
 
 @dataclass(frozen=True)
