@@ -271,6 +271,7 @@ class ScenarioDriver:
                     if name in (f"{side}_{joint}" for side in SIDES):
                         self._arm_weight[j] = w
         self._arm_free: tuple[bool, bool] | None = None
+        self._push_weights = False  # _gate_hands has set push-window weights
         self._set_arm_weights((True, True))
         self.touchdown_gate = touchdown_gate
         self.make_clock = clock or RealTimeClock
@@ -696,13 +697,15 @@ class ScenarioDriver:
         pg = self.push_gate
         ctl = self.controller
         if not pg.pushes:
-            # the walking weights: a replan may have dropped the push they were set for
-            ctl.torso_task.set_weight(ctl.gains.torso_weight)
-            self._set_arm_weights((True, True))
-            for i in range(2):
-                ctl.ik.exempt_hand(i, False)
-                ctl.hand_tasks[i].set_weight(ctl.gains.hand_weight)
+            if self._push_weights:  # a replan dropped the push they were set for
+                ctl.torso_task.set_weight(ctl.gains.torso_weight)
+                self._set_arm_weights((True, True))
+                for i in range(2):
+                    ctl.ik.exempt_hand(i, False)
+                    ctl.hand_tasks[i].set_weight(ctl.gains.hand_weight)
+                self._push_weights = False
             return support, refs
+        self._push_weights = True  # the weights below follow the pushes from here on
         flags, normals, hands = list(support.hands), list(support.hand_normals), list(refs.hands)
         near = [pg.near(i, tau) for i in range(2)]
         firm = any(pg.near(i, tau, PUSH_TORSO_LEAD, PUSH_TORSO_TAIL) for i in range(2))

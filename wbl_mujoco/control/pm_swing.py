@@ -80,6 +80,17 @@ SWING_GAINS = ControllerGains(hand_weight=10.0)
 no level-pelvis IK task (the grasping pose leans the pelvis with the torso)."""
 
 
+def _on_circle(pivot: np.ndarray, com: np.ndarray, com_velocity: np.ndarray
+               ) -> tuple[float, float, float]:
+    """The CoM on the circle about ``pivot`` in the x-z plane: radius L [m], angle theta from
+    the downward vertical (positive toward +x) [rad], and the velocity's tangential part
+    [m/s] (the tangent d(pos)/d(theta) / L is (cos theta, sin theta) in (x, z))."""
+    d = np.asarray(com, dtype=np.float64) - pivot
+    theta = math.atan2(float(d[0]), float(-d[2]))
+    v_t = float(com_velocity[0]) * math.cos(theta) + float(com_velocity[2]) * math.sin(theta)
+    return float(math.hypot(d[0], d[2])), theta, v_t
+
+
 @dataclass(frozen=True)
 class Pendulum:
     r"""The rigid pendulum of the CoM about the handle, sampled at ``dt`` [s] (RK4).
@@ -111,14 +122,10 @@ class Pendulum:
                    dt: float = 1e-3) -> Pendulum:
         """The swing from CoM ``com`` [m] moving at ``com_velocity`` [m/s] (its part along the
         circle about ``pivot`` in the x-z plane) to the turning point beyond the handle."""
-        d = np.asarray(com, dtype=np.float64) - pivot
-        length = float(math.hypot(d[0], d[2]))
-        theta0 = float(math.atan2(d[0], -d[2]))
+        length, theta0, v_t = _on_circle(pivot, com, com_velocity)
         if abs(theta0) < 1e-3:
             raise WblError("swing: the CoM is already under the handle (no swing to make)")
-        vel = np.asarray(com_velocity, dtype=np.float64)
-        # tangent of the circle at theta: d(pos)/d(theta) / L = (cos, sin) in (x, z)
-        theta_d0 = float(vel[0] * math.cos(theta0) + vel[2] * math.sin(theta0)) / length
+        theta_d0 = v_t / length
         w2 = GRAVITY / length
 
         def f(y: np.ndarray) -> np.ndarray:
@@ -145,11 +152,8 @@ class Pendulum:
         """Energy per unit mass [m^2/s^2] of the CoM on the circle about ``pivot`` (x-z plane):
         g times its height above the circle's lowest point plus half its tangential speed
         squared. The apex speed of the swing from there is sqrt(2 E)."""
-        d = np.asarray(com, dtype=np.float64) - pivot
-        length = float(math.hypot(d[0], d[2]))
-        theta = math.atan2(d[0], -d[2])
-        v_t = float(com_velocity[0] * math.cos(theta) + com_velocity[2] * math.sin(theta))
-        return GRAVITY * (length + float(d[2])) + 0.5 * v_t * v_t
+        length, theta, v_t = _on_circle(pivot, com, com_velocity)
+        return GRAVITY * length * (1.0 - math.cos(theta)) + 0.5 * v_t * v_t
 
     @property
     def duration(self) -> float:
