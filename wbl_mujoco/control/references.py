@@ -12,13 +12,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from wbl_mujoco.control.finite import all_finite
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.robot.model import SIDES
 
 
 def _arr(value: npt.ArrayLike, shape: tuple[int, ...], what: str) -> np.ndarray:
     arr = np.array(value, dtype=np.float64)
-    if arr.shape != shape or not np.all(np.isfinite(arr)):
+    if arr.shape != shape or not all_finite(arr):
         raise WblError(f"{what} must be finite with shape {shape}, got {arr.shape}")
     arr.setflags(write=False)
     return arr

@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from wbl_mujoco.control.finite import all_finite
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.exceptions import WblError
 
@@ -49,7 +50,7 @@ def _vec(value: npt.ArrayLike, dim: int, what: str) -> np.ndarray:
         arr = np.full(dim, float(arr[0]))
     if arr.shape != (dim,):
         raise WblError(f"{what} must have shape (1,) or ({dim},), got {arr.shape}")
-    if np.any(arr < 0.0) or not np.all(np.isfinite(arr)):
+    if not (arr.min() >= 0.0 and all_finite(arr)):  # (a nan fails the comparison)
         raise WblError(f"{what} must be finite and >= 0")
     return arr
 
@@ -133,6 +134,6 @@ class Task(abc.ABC):
 
 def _vec3(value: npt.ArrayLike, what: str) -> np.ndarray:
     arr = np.array(value, dtype=np.float64)
-    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+    if arr.shape != (3,) or not all_finite(arr):
         raise WblError(f"{what} must be a finite vector of shape (3,), got {arr.shape}")
     return arr
