@@ -21,6 +21,12 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
     ("scripts/draw_progress.py", ["--draws", "5", "5"]),
     ("scripts/draw_progress.py", ["--workers", "0"]),
     ("scripts/perturbed_starts.py", ["no/such.toml", "--seeds", "1"]),
+    ("scripts/probe_window.py", ["no/such.toml", "--t0", "1", "--t1", "2"]),
+    ("scripts/probe_window.py", ["tests/gate/flat.toml", "--t0", "2", "--t1", "1"]),
+    ("scripts/probe_window.py", ["tests/gate/flat.toml", "--t0", "1", "--t1", "2",
+                                 "--every", "0"]),
+    ("scripts/probe_window.py", ["tests/gate/flat.toml", "--t0", "1", "--t1", "2",
+                                 "--csv", "no/such/folder/probe.csv"]),
 ])
 def test_bad_input_is_one_line_and_exit_2(script: str, args: list[str]) -> None:
     out = _run(script, *args)

@@ -185,6 +185,9 @@ class WholeBodyController:
         self.heel_off_allowed = (False, False)  # per foot, the caller's (a step down)
         self._toe_hold: list[tuple[np.ndarray, np.ndarray] | None] = [None, None]
         self.references: TaskReferences | None = None
+        self.last_tasks: list[Task] = []
+        """The QP's tasks of the last tick, their targets as set then (read-only use:
+        diagnostics, :class:`~wbl_mujoco.run.probe.WindowProbe`)."""
         self.joint_reference: JointReference | None = None
         self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
         self._hand_hold: list[FrameReference | None] = [None, None]
@@ -433,6 +436,7 @@ class WholeBodyController:
         self.kin.update(q, v)
         self._update_heel_off()
         tasks = self._set_targets(refs, self.joint_reference)
+        self.last_tasks = tasks
         qp = self.qp
         qp.set_corner_fmin(self.corner_fmin)
         result = qp.solve(self.kin, tasks)

@@ -330,8 +330,11 @@ def run_scenario(
     video: Path | None = None,
     mcap: Path | None = None,
     progress: Progress | None = None,
+    observer: Callable[[ScenarioDriver, mujoco.MjData], None] | None = None,
 ) -> RunReport:
-    """Run ``scenario`` in closed loop with ``planner`` (one of :data:`PLANNERS`)."""
+    """Run ``scenario`` in closed loop with ``planner`` (one of :data:`PLANNERS`);
+    ``observer`` (read only, e.g. :class:`~wbl_mujoco.run.probe.WindowProbe`) sees the driver
+    and the MuJoCo state after every control tick."""
     from wbl_mujoco.spec.wbl import wbl_spec
 
     if planner not in PLANNERS:
@@ -383,6 +386,8 @@ def run_scenario(
 
             def on_tick(d: mujoco.MjData, tau: float) -> None:
                 rec.tick(d, tau)
+                if observer is not None:
+                    observer(driver, d)
                 if progress is not None and rec.ticks % 250 == 0:
                     progress(float(d.time), driver.t0 + driver.plan.t_end,
                              driver.current_step, len(driver.commands))
