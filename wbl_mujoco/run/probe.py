@@ -7,10 +7,10 @@ simulated time t in [t0, t1] it records (world frame, SI units):
 - the step and the QP's support set;
 - the CoM [m] and its velocity [m/s], each against its reference;
 - per foot in the support, the CoP of the QP's corner forces [m] and their normal sum [N];
-- the torso's roll, pitch and yaw [deg] (x-y-z Euler angles of its rotation);
+- the torso's roll, pitch and yaw [deg] (R = Rz(yaw) Ry(pitch) Rx(roll));
 - both grasp sites [m] and their references (NaN where a hand has none);
-- the robot-world contacts other than the sole corners, as ``robot geom/world geom:normal
-  force [N]``;
+- the contacts other than the sole corners' (robot-world, and leg on leg), as
+  ``geom/geom:normal force [N]``;
 - the QP's ``top`` largest task costs w |A dv - b|^2 at the solution, as ``task:cost``.
 
 It reads the driver, its controller and the MuJoCo state only (pass it as ``observer`` of
@@ -73,7 +73,7 @@ class WindowProbe:
 
     Args:
         t0, t1: the window [s], t0 < t1.
-        every: record every this many control ticks (1 kHz: 20 is every 20 ms).
+        every: record every this many control ticks (at 1 kHz, 20 is every 20 ms).
         top: how many task costs to keep, largest first.
     """
 
@@ -89,7 +89,7 @@ class WindowProbe:
 
     def __call__(self, driver: Any, data: mujoco.MjData) -> None:
         t = float(data.time)
-        if not self.t0 <= t <= self.t1 or int(round(t * 1000.0)) % self.every:
+        if not self.t0 <= t <= self.t1 or round(t / driver.model.opt.timestep) % self.every:
             return
         ctl = driver.controller
         info = driver.last_info
