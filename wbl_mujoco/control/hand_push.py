@@ -19,12 +19,14 @@ vector from the site to the box's lowest point along n at the hand's current rot
 
   (s the minimum-jerk blend, h the lift [m]): the hand rises over the rail and comes down on it
   along −n;
-- over the departure :math:`[t_1, t_1 + T)`, from the contact target g to the free hand f(t)
-  (CoM + the planner's offset), per axis a minimum-jerk blend: the lateral one (off the rail)
-  over the first 40 %, the vertical one only over the second half, the forward one over the
-  last 3/4, plus a lift :math:`h_d \sin^2(\pi u)\,n`. The plan's straight move back would
-  drag the hand, at the rail's height, into the next tread's rail end and post ahead of it;
-  and a hand that comes down while it is still over the rail lands on it again;
+- over the departure, from the contact target g to the free hand f(t) (CoM + the planner's
+  offset), per axis a minimum-jerk blend: the lateral one (off the rail) over the first 40 %
+  of :math:`[t_1, t_1 + T)`, the forward one over its last 3/4, the vertical one over the
+  second half of the longer :math:`[t_1, t_1 + T_z)` (``lower_s``), with a lift
+  :math:`h_d \sin^2(\pi u_z)\,n`. The plan's straight move back would drag the hand, at the
+  rail's height, into the next tread's rail end and post ahead of it; a hand that comes down
+  while it is still over the rail lands on it again; and an arm lowered fast (0.45 m in 0.2 s)
+  right after a brace disturbs the next stance (see :data:`LOWER_S`);
 - the touch gate: a planned push joins the QP's support only once MuJoCo reports that hand
   touching a rail (a unilateral contact the hand has not made pushes on nothing). Until then the
   site target keeps descending along −n at ``descent`` [m/s] from :math:`p - o(R) - d\,n`, at
@@ -54,10 +56,19 @@ RAIL_NORMAL = (0.0, 0.0, 1.0)
 """Contact normal of a push on a rail top (world frame)."""
 
 _DEPART_WINDOWS = ((0.25, 1.0), (0.0, 0.4), (0.5, 1.0))
-"""Departure blend windows (fractions of ``approach_s``) per world axis x, y, z: clear the rail
-sideways before coming down. Measured on paper_fig6 (the brace of the huge drop, step 6) with
-the vertical blend over the whole departure: the left hand, 4 cm behind its lateral reference,
-came down on rail_left_7 again 0.2 s after the release (92 N, unscheduled)."""
+"""Departure blend windows per world axis x, y, z (fractions of ``approach_s`` for x and y,
+of ``lower_s`` for z): clear the rail sideways before coming down. Measured on paper_fig6
+(the brace of the huge drop, step 6) with the vertical blend over the whole departure: the
+left hand, 4 cm behind its lateral reference, came down on rail_left_7 again 0.2 s after the
+release (92 N, unscheduled)."""
+
+
+LOWER_S = 1.0
+"""T_z [s]: the departing hand comes down over the second half of this (its sideways and
+forward blends keep ``approach_s``). Measured with 0.4 (the whole departure's length, as
+before), 0.7 and 1.0: the huge_drop gate's step 3 apex 0.697, 0.668 and 0.636 m/s in
+[0.5, 0.7]; ``paper_fig6`` step 16 (SEED=3) still fails in all three, the upper arm on the rail
+at 32.11, 32.24 and 32.20 s."""
 
 
 APPROACH_LIFT = 0.15
@@ -146,15 +157,18 @@ class HandPushGate:
         pushes: the plan's pushes (:func:`push_contacts`).
         box: the hand box (:meth:`HandBox.from_model`).
         press: d [m]. lift: h [m] of the approach; depart_lift: of the departure.
-        approach_s: T [s]. descent: [m/s]. max_press: [m].
+        approach_s: T [s]. lower_s: T_z [s] (at least T). descent: [m/s]. max_press: [m].
     """
 
     def __init__(self, pushes: Sequence[PushContact], box: HandBox, press: float = 0.01,
                  lift: float = APPROACH_LIFT, approach_s: float = 0.4,
                  descent: float = TOUCH_DESCENT,
-                 max_press: float = 0.04, depart_lift: float = 0.1) -> None:
-        if approach_s <= 0.0 or descent < 0.0 or max_press < 0.0:
-            raise WblError("HandPushGate: need approach_s > 0, descent >= 0, max_press >= 0")
+                 max_press: float = 0.04, depart_lift: float = 0.1,
+                 lower_s: float = LOWER_S) -> None:
+        if approach_s <= 0.0 or descent < 0.0 or max_press < 0.0 or lower_s < approach_s:
+            raise WblError("HandPushGate: need approach_s > 0, lower_s >= approach_s, "
+                           "descent >= 0, max_press >= 0")
+        self.lower_s = float(lower_s)
         self.pushes = tuple(pushes)
         self.box = box
         self.press = float(press)
@@ -212,8 +226,12 @@ class HandPushGate:
                 vel[:3] += (off * ds + self.lift * db * n) / T
                 return FrameReference(ref.position + off * s + self.lift * b * n, ref.rotation,
                                       vel)
-            if p.t1 <= tau < p.t1 + T:
-                u = (tau - p.t1) / T
+            Tz = self.lower_s
+            if p.t1 <= tau < p.t1 + T or (p.t1 + T <= tau < p.t1 + Tz and not any(
+                    q.hand == hand and q.t0 - T <= tau < q.t1 for q in self.pushes)):
+                # (the lowering's tail gives way to the hand's next approach or push)
+                u = min((tau - p.t1) / T, 1.0)
+                uz = (tau - p.t1) / Tz
                 # toward the planner's hand reference (its move back to the free offset, at
                 # the planner's pace): straight to c + o_h within approach_s swung the arm
                 # 0.7 m forward in 0.25 s after a push and tipped the CoM ahead
@@ -223,10 +241,11 @@ class HandPushGate:
                 keep = np.zeros(3)  # the share of the contact target, per axis
                 dkeep = np.zeros(3)
                 for a, (w0, w1) in enumerate(_DEPART_WINDOWS):
-                    sa, dsa, _ = min_jerk((u - w0) / (w1 - w0))
-                    keep[a], dkeep[a] = 1.0 - sa, -dsa / ((w1 - w0) * T)
-                b = math.sin(math.pi * u) ** 2
-                db = math.pi * math.sin(2.0 * math.pi * u) / T
+                    ua, ta = (uz, Tz) if a == 2 else (u, T)  # z over T_z (LOWER_S)
+                    sa, dsa, _ = min_jerk((ua - w0) / (w1 - w0))
+                    keep[a], dkeep[a] = 1.0 - sa, -dsa / ((w1 - w0) * ta)
+                b = math.sin(math.pi * uz) ** 2
+                db = math.pi * math.sin(2.0 * math.pi * uz) / Tz
                 pos = free + keep * (goal - free) + self.depart_lift * b * n
                 vel = np.zeros(6)
                 vel[:3] = dfree + dkeep * (goal - free) - keep * dfree + self.depart_lift * db * n
