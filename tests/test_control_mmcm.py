@@ -111,6 +111,32 @@ def test_approach_ends_on_the_contact_target_from_above() -> None:
     assert gate.shape(1, 0.5, free, np.eye(3), com, vel) is free  # outside the windows
 
 
+def test_departure_leaves_sideways_first_and_comes_down_over_lower_s() -> None:
+    box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
+    push = PushContact(1, 1.0, 2.0, (0.0, -0.4, 0.9))
+    nxt = PushContact(1, 3.0, 3.5, (0.6, -0.4, 0.9))  # the same hand's next push
+    gate = HandPushGate([push, nxt], box, approach_s=0.4, depart_lift=0.1, lower_s=1.0)
+    goal = gate.contact_target(push, np.eye(3))
+    free = FrameReference(np.array([0.0, -0.25, 0.58]))  # the plan's hand, back at its offset
+    com, vel = np.array([0.0, 0.0, 0.73]), np.zeros(3)
+    at_04 = gate.shape(1, 2.4, free, np.eye(3), com, vel)
+    # sideways and forward done by approach_s; still up (above the rail) until lower_s / 2
+    assert at_04.position[1] == pytest.approx(-0.25) and at_04.position[0] == pytest.approx(0.0)
+    assert at_04.position[2] > goal[2]
+    late = gate.shape(1, 2.9, free, np.eye(3), com, vel)
+    assert free.position[2] < late.position[2] < at_04.position[2] and late.velocity[2] < 0.0
+    assert gate.shape(1, 3.0 + 1e-6, free, np.eye(3), com, vel) is free  # lowered by t1 + 1.0
+    # the next approach wins over a lowering that would still run
+    early = HandPushGate([push, nxt], box, approach_s=0.4, lower_s=1.2)
+    alone = HandPushGate([nxt], box, approach_s=0.4, lower_s=1.2)
+    assert np.allclose(early.shape(1, 2.8, free, np.eye(3), com, vel).position,
+                       alone.shape(1, 2.8, free, np.eye(3), com, vel).position)
+    assert not np.allclose(early.shape(1, 2.5, free, np.eye(3), com, vel).position,
+                           free.position)  # before that approach: still lowering
+    with pytest.raises(WblError):
+        HandPushGate([push], box, approach_s=0.4, lower_s=0.3)
+
+
 def test_controller_push_is_unilateral_at_the_push_frame(driver: ScenarioDriver) -> None:
     ctl = driver.controller
     driver.initial_state()
