@@ -9,6 +9,7 @@ inside the world are ignored.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import mujoco
@@ -97,15 +98,22 @@ class ContactReader:
             else:
                 self._label[g] = _world_kind(model, g)
 
-    def read(self, data: mujoco.MjData) -> ContactState:
-        pairs = set()
-        links = set()
+    def robot_world(self, data: mujoco.MjData) -> Iterator[tuple[int, int, int]]:
+        """(contact index, robot geom, world geom) of every robot-world contact now."""
         for i in range(data.ncon):
             g1, g2 = int(data.contact.geom1[i]), int(data.contact.geom2[i])
             r1, r2 = self._robot[g1], self._robot[g2]
-            if r1 == r2:
-                continue
-            limb, world = (g1, g2) if r1 else (g2, g1)
+            if r1 != r2:
+                yield (i, g1, g2) if r1 else (i, g2, g1)
+
+    def name(self, geom: int) -> str:
+        """The geom's name (``geom N`` when it has none)."""
+        return self._name[geom]
+
+    def read(self, data: mujoco.MjData) -> ContactState:
+        pairs = set()
+        links = set()
+        for _, limb, world in self.robot_world(data):
             pairs.add((self._label[limb], self._label[world]))
             if self._label[limb] == OTHER:
                 links.add((self._name[limb], self._name[world]))

@@ -9,8 +9,9 @@ simulated time t in [t0, t1] it records (world frame, SI units):
 - per foot in the support, the CoP of the QP's corner forces [m] and their normal sum [N];
 - the torso's roll, pitch and yaw [deg] (R = Rz(yaw) Ry(pitch) Rx(roll));
 - both grasp sites [m] and their references (NaN where a hand has none);
-- the contacts other than the sole corners' (robot-world, and leg on leg), as
-  ``geom/geom:normal force [N]``;
+- the robot-world contacts other than the sole corners'
+  (:meth:`~wbl_mujoco.monitor.contacts.ContactReader.robot_world`), as ``robot geom/world
+  geom:normal force [N]``;
 - the QP's ``top`` largest task costs w |A dv - b|^2 at the solution, as ``task:cost``.
 
 It reads the driver, its controller and the MuJoCo state only (pass it as ``observer`` of
@@ -27,6 +28,7 @@ import mujoco
 import numpy as np
 
 from wbl_mujoco.exceptions import WblError
+from wbl_mujoco.monitor.contacts import ContactReader
 
 _XYZ = ("x", "y", "z")
 
@@ -85,7 +87,7 @@ class WindowProbe:
         self.t0, self.t1, self.every, self.top = float(t0), float(t1), int(every), int(top)
         self.rows: list[dict[str, Any]] = []
         self._force = np.zeros(6)
-        self._names: dict[int, str] | None = None
+        self._reader: ContactReader | None = None
 
     def __call__(self, driver: Any, data: mujoco.MjData) -> None:
         t = float(data.time)
@@ -119,23 +121,21 @@ class WindowProbe:
             row.update(zip(_vec_columns(f"hand_{side}_ref"),
                            [math.nan] * 3 if ref is None else map(float, ref.position),
                            strict=True))
-        row["contacts"] = " ".join(self._contacts(driver.model, data, idx.corner_geoms))
+        row["contacts"] = " ".join(self._contacts(driver.model, data, idx))
         row["tasks"] = " ".join(f"{n}:{c:.3g}" for n, c in
                                 task_costs(ctl.last_tasks, kin, info.qp.dv)[: self.top])
         return row
 
-    def _contacts(self, model: mujoco.MjModel, data: mujoco.MjData,
-                  corners: np.ndarray) -> list[str]:
-        if self._names is None:
-            self._names = {g: model.geom(g).name for g in range(model.ngeom)}
-        skip = set(np.asarray(corners).ravel().tolist())
-        out = []
-        for i in range(data.ncon):
-            c = data.contact[i]
-            if c.geom1 in skip or c.geom2 in skip:
+    def _contacts(self, model: mujoco.MjModel, data: mujoco.MjData, idx: Any) -> list[str]:
+        if self._reader is None:
+            self._reader = ContactReader(model, idx)
+        skip = set(np.asarray(idx.corner_geoms).ravel().tolist())
+        out, name = [], self._reader.name
+        for i, robot, world in self._reader.robot_world(data):
+            if robot in skip:
                 continue
             mujoco.mj_contactForce(model, data, i, self._force)
-            out.append(f"{self._names[c.geom1]}/{self._names[c.geom2]}:{self._force[0]:.0f}")
+            out.append(f"{name(robot)}/{name(world)}:{self._force[0]:.0f}")
         return out
 
 
