@@ -137,6 +137,33 @@ def test_departure_leaves_sideways_first_and_comes_down_over_lower_s() -> None:
         HandPushGate([push], box, approach_s=0.4, lower_s=0.3)
 
 
+def test_shaped_hand_reference_carries_its_own_velocity_and_acceleration() -> None:
+    """The approach and the departure give the hand task the time derivatives of the shaped
+    position (the PD alone lagged 1.8 cm sideways at paper_fig7's huge drop, and the hand met
+    the rail's shoulder): central differences of the position over a moving plan reference."""
+    box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
+    push = PushContact(1, 1.0, 2.0, (0.3, -0.4, 0.9))
+    gate = HandPushGate([push], box, approach_s=0.4, depart_lift=0.1, lower_s=1.0)
+    a0, v0, acc = np.array([0.1, -0.3, 0.6]), np.array([0.8, -0.1, 0.2]), np.array([-1.0, 0.5, 2.0])
+    com, vel = np.array([0.0, 0.0, 0.73]), np.zeros(3)
+
+    def shaped(tau: float) -> FrameReference:
+        plan = FrameReference(a0 + v0 * tau + 0.5 * acc * tau * tau,
+                              velocity=np.r_[v0 + acc * tau, 0.0, 0.0, 0.0],
+                              acceleration=np.r_[acc, 0.0, 0.0, 0.0])
+        return gate.shape(1, tau, plan, np.eye(3), com, vel)
+
+    h = 1e-4
+    for tau in (0.7, 0.85, 0.95, 2.05, 2.12, 2.3, 2.6, 2.9):
+        lo, mid, hi = shaped(tau - h), shaped(tau), shaped(tau + h)
+        np.testing.assert_allclose(mid.velocity[:3], (hi.position - lo.position) / (2 * h),
+                                   atol=1e-5, err_msg=f"velocity at {tau}")
+        fd = (hi.position - 2.0 * mid.position + lo.position) / (h * h)
+        np.testing.assert_allclose(mid.acceleration[:3], fd, atol=2e-3 * (1.0 + abs(fd).max()),
+                                   err_msg=f"acceleration at {tau}")
+    assert abs(shaped(0.85).acceleration[2] - acc[2]) > 1.0  # the lift's own, not the plan's
+
+
 def test_controller_push_is_unilateral_at_the_push_frame(driver: ScenarioDriver) -> None:
     ctl = driver.controller
     driver.initial_state()

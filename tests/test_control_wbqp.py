@@ -267,3 +267,33 @@ def test_corner_floor_presses_every_sole_corner(setup):
     qp.set_corner_fmin(None)  # the contacts' own bounds again (the warm start may stay put)
     own = np.concatenate([c.force_inequalities()[1] for c in feet])
     np.testing.assert_array_equal(qp._l[:own.size], own)
+
+
+def test_push_pyramid_turns_to_the_sensed_normal(setup):
+    """set_contact_normal rewrites a unilateral hand contact's pyramid rows in place: with a
+    30 N normal floor the solution's hand force leans on the new normal (a rail's shoulder,
+    here a wall facing +y), not on the nominal +z."""
+    from wbl_mujoco.control.contact import PointContact
+
+    robot, index, kin, corners = setup
+    push = PointContact("left_hand", robot.grasp_frames[0], bilateral=False, mu=0.7,
+                        fmin=30.0, fmax=300.0)
+    qp = WholeBodyQP(robot.model.nv, [*_feet(robot, corners, mu=0.7), push], index.ctrl_low,
+                     index.ctrl_high)
+    qp.set_force_reference(kin.mass)
+    tasks = _tasks(robot, kin)
+    top = qp.solve(kin, tasks).forces["left_hand"]
+    assert top[2] >= 30.0 - 1e-3 and abs(top[1]) <= 0.7 / np.sqrt(2) * top[2] + 1e-3
+    qp.set_contact_normal("left_hand", (0.0, 2.0, 0.0))  # normalised by the contact
+    np.testing.assert_allclose(push.normal, [0.0, 1.0, 0.0])
+    res = qp.solve(kin, tasks)
+    assert res.ok and res.fallback is None, res.status
+    wall = res.forces["left_hand"]
+    assert wall[1] >= 30.0 - 1e-3 and abs(wall[2]) <= 0.7 / np.sqrt(2) * wall[1] + 1e-3, wall
+    with pytest.raises(WblError, match="no point contact 'right_hand'"):
+        qp.set_contact_normal("right_hand", (0.0, 0.0, 1.0))
+    with pytest.raises(WblError, match="finite nonzero"):
+        qp.set_contact_normal("left_hand", (0.0, 0.0, 0.0))
+    grasp = PointContact("right_hand", robot.grasp_frames[1], bilateral=True)
+    with pytest.raises(WblError, match="bilateral contact has no normal"):
+        grasp.set_normal((0.0, 0.0, 1.0))

@@ -111,3 +111,18 @@ def test_goal_monitor() -> None:
     assert goal.observe(5, 9.0, [last.x_center - 0.05, last.x_center + 0.05]) == []
     assert goal.observe(5, 9.0, [last.x_start - 0.3, last.x_center])[0].clause == "goal"
     assert np.isfinite(last.x_center)
+
+
+def test_surface_normal_points_from_the_world_into_the_limb(scene) -> None:
+    """The tread under a standing foot faces +z (the force-weighted mean of the sole corners'
+    contact normals, whichever geom MuJoCo lists first); no contact, no normal."""
+    model, data, index = _setup(scene)
+    for _ in range(50):  # settle onto the soft contacts
+        mujoco.mj_step(model, data)
+    reader = ContactReader(model, index)
+    out = np.zeros(3)
+    n = reader.surface_normal(data, "left_foot", "tread", out)
+    assert n is out
+    np.testing.assert_allclose(n, [0.0, 0.0, 1.0], atol=1e-3)
+    assert reader.surface_normal(data, "left_hand", "rail") is None
+    assert reader.surface_normal(data, "right_foot", "rail") is None

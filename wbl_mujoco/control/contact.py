@@ -287,6 +287,22 @@ class PointContact(Contact):
             self._u = np.full(3, float(fmax))
         else:
             self._c, self._l, self._u = pyramid_rows(self.normal, mu, fmin, fmax)
+        self._mu = float(mu)
+
+    def set_normal(self, normal: npt.ArrayLike) -> None:
+        """Turn a unilateral contact's friction pyramid to the surface normal ``normal``
+        (world, normalised here); the normal band keeps its bounds. A push on a round rail
+        meets it where the hand lands, not on its top line, so the surface there sets which
+        forces hold (:meth:`~wbl_mujoco.control.controller.WholeBodyController.set_push_normal`).
+        """
+        if self.bilateral:
+            raise WblError(f"contact {self.name!r}: a bilateral contact has no normal")
+        n = np.asarray(normal, dtype=np.float64)
+        norm = float(np.linalg.norm(n))
+        if not norm > 1e-9 or not np.isfinite(norm):
+            raise WblError(f"contact {self.name!r}: normal must be a finite nonzero vector")
+        self.normal = n / norm
+        self._c, _, _ = pyramid_rows(self.normal, self._mu, self._l[4], self._u[4])
 
     def force_jacobian(self, data: pin.Data, jc: np.ndarray) -> np.ndarray:
         return jc

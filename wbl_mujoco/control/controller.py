@@ -191,6 +191,7 @@ class WholeBodyController:
         self.joint_reference: JointReference | None = None
         self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
         self._hand_hold: list[FrameReference | None] = [None, None]
+        self._push_normal: list[np.ndarray | None] = [None, None]
         self.corner_fmin: float | None = None
         """Floor [N] of every sole corner's normal force in the QP (None: ``gains.corner_fmin``;
         :meth:`WholeBodyQP.set_corner_fmin`)."""
@@ -371,6 +372,21 @@ class WholeBodyController:
         self.support = support
         self.qp.set_previous_torques(self._last_tau)
 
+    def set_push_normal(self, i: int, normal: np.ndarray | None) -> None:
+        """The sensed surface normal (3,) under hand ``i`` (world; None: not sensed). While
+        the hand pushes, its friction pyramid turns to it instead of the support set's nominal
+        normal: a rail is round, and on its shoulder the forces about the top's normal slide
+        the hand off (measured on paper_fig7's huge drop: the hand landed 1.8 cm outboard,
+        normal 52 deg from +z, and slid off under the QP's force with the forearm after it)."""
+        self._push_normal[i] = None if normal is None else np.array(normal, dtype=float)
+
+    def _turn_push_pyramids(self, qp: WholeBodyQP) -> None:
+        for i, nominal in enumerate(self.support.hand_normals):
+            if nominal is not None and self.support.hands[i]:
+                sensed = self._push_normal[i]
+                qp.set_contact_normal(f"{SIDES[i]}_hand",
+                                      nominal if sensed is None else sensed)
+
     def set_references(self, refs: TaskReferences) -> None:
         """The planner's references for this tick (kept until replaced)."""
         self.references = refs
@@ -439,6 +455,7 @@ class WholeBodyController:
         self.last_tasks = tasks
         qp = self.qp
         qp.set_corner_fmin(self.corner_fmin)
+        self._turn_push_pyramids(qp)
         result = qp.solve(self.kin, tasks)
         tau = self.index.write_ctrl(data, result.tau)
         self._last_tau = tau

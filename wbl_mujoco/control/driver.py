@@ -489,6 +489,9 @@ class ScenarioDriver:
             touching = (FOOT_BODIES[0] in contacts.limbs, FOOT_BODIES[1] in contacts.limbs)
             hand_touching = ((HAND_BODIES[0], "rail") in contacts.pairs,
                              (HAND_BODIES[1], "rail") in contacts.pairs)
+            for i, on in enumerate(hand_touching):  # the rail's surface where the hand is
+                ctl.set_push_normal(i, reader.surface_normal(d, HAND_BODIES[i], "rail")
+                                    if on else None)
             step_k = k if tracker is not None else len(self.commands)
             hanging = swing is not None and swing.held
             new = fall.observe(step_k, float(d.time), d, contacts, hanging=hanging)

@@ -32,7 +32,11 @@ vector from the site to the box's lowest point along n at the hand's current rot
   site target keeps descending along −n at ``descent`` [m/s] from :math:`p - o(R) - d\,n`, at
   most ``max_press`` [m] deeper. There is no timeout: a push never joins without a touch.
 
-The driver adds the velocity of the shaping terms to the plan's hand velocity.
+The shaped reference carries its own time derivatives (the plan's hand velocity and
+acceleration plus those of the shaping terms, at the hand's current rotation): without the
+acceleration the hand task's PD lagged the approach's sideways move and overshot it, and on
+``paper_fig7``'s huge drop the hand came down 1.8 cm outboard of its target, on the rail's
+shoulder (contact normal 52 deg from +z), slid off and the forearm fell onto the rail.
 """
 
 from __future__ import annotations
@@ -218,14 +222,17 @@ class HandPushGate:
             n = np.asarray(p.normal)
             if p.t0 - T <= tau < p.t0:
                 u = (tau - p.t0 + T) / T
-                s, ds, _ = min_jerk(u)
+                s, ds, dds = min_jerk(u)
                 off = self._offset(p, rotation)
                 b = math.sin(math.pi * u) ** 2
                 db = math.pi * math.sin(2.0 * math.pi * u)
+                ddb = 2.0 * math.pi**2 * math.cos(2.0 * math.pi * u)
                 vel = ref.velocity.copy()
                 vel[:3] += (off * ds + self.lift * db * n) / T
+                acc = ref.acceleration.copy()
+                acc[:3] += (off * dds + self.lift * ddb * n) / (T * T)
                 return FrameReference(ref.position + off * s + self.lift * b * n, ref.rotation,
-                                      vel)
+                                      vel, acc)
             Tz = self.lower_s
             if p.t1 <= tau < p.t1 + T or (p.t1 + T <= tau < p.t1 + Tz and not any(
                     q.hand == hand and q.t0 - T <= tau < q.t1 for q in self.pushes)):
@@ -237,19 +244,27 @@ class HandPushGate:
                 # 0.7 m forward in 0.25 s after a push and tipped the CoM ahead
                 free = np.asarray(ref.position, dtype=float)
                 dfree = np.asarray(ref.velocity[:3], dtype=float)
+                ddfree = np.asarray(ref.acceleration[:3], dtype=float)
                 goal = self.contact_target(p, rotation)
                 keep = np.zeros(3)  # the share of the contact target, per axis
                 dkeep = np.zeros(3)
+                ddkeep = np.zeros(3)
                 for a, (w0, w1) in enumerate(_DEPART_WINDOWS):
                     ua, ta = (uz, Tz) if a == 2 else (u, T)  # z over T_z (LOWER_S)
-                    sa, dsa, _ = min_jerk((ua - w0) / (w1 - w0))
-                    keep[a], dkeep[a] = 1.0 - sa, -dsa / ((w1 - w0) * ta)
+                    span = (w1 - w0) * ta
+                    sa, dsa, ddsa = min_jerk((ua - w0) / (w1 - w0))
+                    keep[a], dkeep[a], ddkeep[a] = 1.0 - sa, -dsa / span, -ddsa / (span * span)
                 b = math.sin(math.pi * uz) ** 2
                 db = math.pi * math.sin(2.0 * math.pi * uz) / Tz
-                pos = free + keep * (goal - free) + self.depart_lift * b * n
+                ddb = 2.0 * math.pi**2 * math.cos(2.0 * math.pi * uz) / (Tz * Tz)
+                gap = goal - free
+                pos = free + keep * gap + self.depart_lift * b * n
                 vel = np.zeros(6)
-                vel[:3] = dfree + dkeep * (goal - free) - keep * dfree + self.depart_lift * db * n
-                return FrameReference(pos, ref.rotation, vel)
+                vel[:3] = dfree + dkeep * gap - keep * dfree + self.depart_lift * db * n
+                acc = np.zeros(6)
+                acc[:3] = (ddfree + ddkeep * gap - 2.0 * dkeep * dfree - keep * ddfree
+                           + self.depart_lift * ddb * n)
+                return FrameReference(pos, ref.rotation, vel, acc)
         return ref
 
     def gate(self, push: PushContact, active: bool, touching: bool, rotation: np.ndarray,

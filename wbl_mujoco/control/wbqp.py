@@ -41,7 +41,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from wbl_mujoco.control.contact import Contact, SurfaceContact
+from wbl_mujoco.control.contact import Contact, PointContact, SurfaceContact
 from wbl_mujoco.control.joint_limits import joint_acceleration_bounds
 from wbl_mujoco.control.kinematics import RobotKinematics
 from wbl_mujoco.control.proxqp_solver import INF, DenseProxQP
@@ -119,6 +119,7 @@ class WholeBodyQP:
         self._jf = np.zeros((self.nf, nv))
         self._f_ref = np.zeros(self.nf)
         self._force_slices: list[slice] = []
+        self._force_rows: dict[str, tuple[slice, slice]] = {}  # name -> (rows, force columns)
         self._normal_rows: list[tuple[np.ndarray, float]] = []  # (rows, the contact's fmin)
         row, col = 0, nv
         for c in self.contacts:
@@ -130,6 +131,7 @@ class WholeBodyQP:
             self._l[row : row + k] = lo
             self._u[row : row + k] = hi
             self._force_slices.append(slice(col - nv, col - nv + c.force_dim))
+            self._force_rows[c.name] = (slice(row, row + k), slice(col, col + c.force_dim))
             row += k
             col += c.force_dim
         self._tau_rows = slice(n_force_in, self.n_in)
@@ -180,6 +182,18 @@ class WholeBodyQP:
         for rows, own in self._normal_rows:
             self._l[rows] = own if fmin is None else fmin
         self.corner_fmin = fmin
+
+    def set_contact_normal(self, name: str, normal: npt.ArrayLike) -> None:
+        """Turn the unilateral point contact ``name``'s friction pyramid to ``normal`` (world)
+        and rewrite its force rows (:meth:`PointContact.set_normal`; the contact set and the
+        problem's dimensions stay)."""
+        rows = self._force_rows.get(name)
+        contact = next((c for c in self.contacts if c.name == name), None)
+        if rows is None or not isinstance(contact, PointContact):
+            raise WblError(f"whole-body QP: no point contact {name!r} in {self.names}")
+        contact.set_normal(normal)
+        r, cols = rows
+        self._c[r, cols] = contact.force_inequalities()[0]
 
     def set_previous_torques(self, tau: npt.ArrayLike) -> None:
         """Torques used by the fallback when the first solve of this QP fails."""

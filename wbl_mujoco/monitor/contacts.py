@@ -78,6 +78,7 @@ class ContactReader:
         self._robot = np.zeros(n, dtype=bool)
         self._label = [""] * n
         self._name = [model.geom(g).name or f"geom {g}" for g in range(n)]
+        self._wrench = np.zeros(6)  # mj_contactForce's output, in the contact frame
         limb_of_body: dict[int, str] = {}
         for name, bid in zip(FOOT_BODIES, index.foot_bodies, strict=True):
             limb_of_body[int(bid)] = name
@@ -109,6 +110,29 @@ class ContactReader:
     def name(self, geom: int) -> str:
         """The geom's name (``geom N`` when it has none)."""
         return self._name[geom]
+
+    def surface_normal(self, data: mujoco.MjData, limb: str, kind: str,
+                       out: np.ndarray | None = None) -> np.ndarray | None:
+        """Unit normal (3,) of the world surface under ``limb`` (world frame, pointing from
+        the world's ``kind`` geoms into the limb): the mean of the normals of the limb's
+        contacts with them, weighted by their normal forces [N]; None without such a contact
+        (or with no normal force in any). Written into ``out`` when given."""
+        acc = np.zeros(3) if out is None else out
+        acc[:] = 0.0
+        found = False
+        for i, g_robot, g_world in self.robot_world(data):
+            if self._label[g_robot] != limb or self._label[g_world] != kind:
+                continue
+            mujoco.mj_contactForce(self.model, data, i, self._wrench)
+            frame = data.contact.frame[i, :3]  # from geom1 to geom2
+            sign = 1.0 if int(data.contact.geom2[i]) == g_robot else -1.0
+            acc += (sign * self._wrench[0]) * frame
+            found = found or self._wrench[0] > 0.0
+        norm = float(np.linalg.norm(acc))
+        if not found or not norm > 0.0:
+            return None
+        acc /= norm
+        return acc
 
     def read(self, data: mujoco.MjData) -> ContactState:
         pairs = set()
