@@ -96,15 +96,19 @@ def test_push_gate_waits_for_touch_and_descends() -> None:
     assert joined
 
 
-def test_approach_ends_on_the_contact_target_from_above() -> None:
+def test_approach_ends_on_the_rail_top_from_above() -> None:
+    """At t0 the box's lowest point is on the rail top, the press d not yet begun (the
+    contact target lies d below)."""
     box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
     push = PushContact(1, 1.0, 2.0, (0.0, -0.4, 0.9))
     gate = HandPushGate([push], box, press=0.01, lift=0.3, approach_s=0.4)
-    goal = gate.contact_target(push, np.eye(3))
+    goal = gate.contact_target(push, np.eye(3)) + np.array([0.0, 0.0, 0.01])
     plan_ref = FrameReference(np.array(push.point))  # the plan's move has arrived at p
     com, vel = np.zeros(3), np.zeros(3)
     before = gate.shape(1, 1.0 - 1e-6, plan_ref, np.eye(3), com, vel)
     assert np.allclose(before.position, goal, atol=1e-4)
+    lowest = before.position + box.lowest(np.eye(3), np.array([0.0, 0.0, 1.0]))
+    assert lowest[2] == pytest.approx(push.point[2], abs=1e-4)
     near = gate.shape(1, 0.95, plan_ref, np.eye(3), com, vel)
     assert near.position[2] > goal[2] and near.velocity[2] < 0.0  # coming down onto it
     free = FrameReference(np.array([0.0, -0.25, 0.58]))

@@ -15,10 +15,13 @@ vector from the site to the box's lowest point along n at the hand's current rot
   rail top);
 - over the approach :math:`[t_0 - T, t_0)`, with :math:`u = (t - t_0 + T)/T`,
 
-  .. math:: r(t) = r_{plan}(t) - (o(R) + d\,n)\,s(u) + h \sin^2(\pi u)\,n
+  .. math:: r(t) = r_{plan}(t) - o(R)\,s(u) + h \sin^2(\pi u)\,n
 
   (s the minimum-jerk blend, h the lift [m]): the hand rises over the rail and comes down on it
-  along −n;
+  along −n, its lowest point on the rail top at :math:`t_0`; the press d begins with the push
+  (:meth:`HandPushGate.gate`). Ending the approach pressed, a hand that tracks it touches
+  before its push: ``paper_fig6`` from a seeded start (``SEED=2``) had the hand on the rail
+  0.052 s before step 11's push, past the relation monitor's 0.05 s;
 - over the departure, from the contact target g to the free hand f(t) (CoM + the planner's
   offset), per axis a minimum-jerk blend: the lateral one (off the rail) over the first 40 %
   of :math:`[t_1, t_1 + T)`, the forward one over its last 3/4, the vertical one over the
@@ -223,7 +226,7 @@ class HandPushGate:
             if p.t0 - T <= tau < p.t0:
                 u = (tau - p.t0 + T) / T
                 s, ds, dds = min_jerk(u)
-                off = self._offset(p, rotation)
+                off = -self.box.lowest(rotation, n)  # on the rail top at t0, not pressed
                 b = math.sin(math.pi * u) ** 2
                 db = math.pi * math.sin(2.0 * math.pi * u)
                 ddb = 2.0 * math.pi**2 * math.cos(2.0 * math.pi * u)
