@@ -20,7 +20,7 @@ from wbl_mujoco.control.contact import PointContact
 from wbl_mujoco.control.drive_result import DriveResult
 from wbl_mujoco.control.driver import ScenarioDriver, scene_obstacles
 from wbl_mujoco.control.hand_push import HandBox, HandPushGate, PushContact, push_contacts
-from wbl_mujoco.control.references import FrameReference, SupportSet
+from wbl_mujoco.control.references import DOUBLE_SUPPORT, FrameReference, SupportSet
 from wbl_mujoco.exceptions import WblError
 from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
 from wbl_mujoco.world.parse import load_scenario
@@ -182,6 +182,25 @@ def test_controller_push_is_unilateral_at_the_push_frame(driver: ScenarioDriver)
     grasp = SupportSet(left_foot=False, right_foot=True, right_hand=True)
     ctl.set_support(grasp)
     assert [x for x in ctl.qp.contacts if x.name == "right_hand"][0].bilateral
+
+
+def test_controller_turns_the_push_pyramid_to_the_sensed_normal(driver: ScenarioDriver) -> None:
+    """While the hand pushes, the controller's QP uses the sensed rail normal for its friction
+    pyramid; without one (no touch sensed) the support set's nominal +z."""
+    ctl = driver.controller
+    data = driver.initial_state()
+    ctl.reset(data)
+    ctl.set_support(PUSH)
+    shoulder = np.array([0.0, -0.6, 0.8])  # the right rail's outboard shoulder
+    ctl.set_push_normal(1, shoulder)
+    ctl.step(data)
+    (hand,) = [c for c in ctl.qp.contacts if c.name == "right_hand"]
+    np.testing.assert_allclose(hand.normal, shoulder)
+    np.testing.assert_allclose(hand.force_inequalities()[0][4], shoulder)  # the normal row
+    ctl.set_push_normal(1, None)
+    ctl.step(data)
+    np.testing.assert_allclose(hand.normal, [0.0, 0.0, 1.0])
+    ctl.set_support(DOUBLE_SUPPORT)
 
 
 def test_ik_keeps_forearms_not_hands_off_the_rails(driver: ScenarioDriver) -> None:
