@@ -192,6 +192,7 @@ class WholeBodyController:
         self._foot_hold: list[tuple[np.ndarray, np.ndarray]] = []
         self._hand_hold: list[FrameReference | None] = [None, None]
         self._push_normal: list[np.ndarray | None] = [None, None]
+        self._push_normal_buf = (np.zeros(3), np.zeros(3))  # filled per tick, not reallocated
         self.corner_fmin: float | None = None
         """Floor [N] of every sole corner's normal force in the QP (None: ``gains.corner_fmin``;
         :meth:`WholeBodyQP.set_corner_fmin`)."""
@@ -378,7 +379,12 @@ class WholeBodyController:
         normal: a rail is round, and on its shoulder the forces about the top's normal slide
         the hand off (measured on paper_fig7's huge drop: the hand landed 1.8 cm outboard,
         normal 52 deg from +z, and slid off under the QP's force with the forearm after it)."""
-        self._push_normal[i] = None if normal is None else np.array(normal, dtype=float)
+        if normal is None:
+            self._push_normal[i] = None
+            return
+        buf = self._push_normal_buf[i]
+        buf[:] = normal
+        self._push_normal[i] = buf
 
     def _turn_push_pyramids(self, qp: WholeBodyQP) -> None:
         for i, nominal in enumerate(self.support.hand_normals):

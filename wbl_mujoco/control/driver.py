@@ -393,6 +393,7 @@ class ScenarioDriver:
         touching = (True, True)
         hand_touching = (False, False)
         reader = ContactReader(m, idx)
+        rail_normal = (np.zeros(3), np.zeros(3))  # per hand, ContactReader.surface_normal's
         fall = FallMonitor(idx, self.scene.scenario.treads, self.standing_height)
         contact = ContactMonitor()
         relation = RelationMonitor(self.grid)
@@ -490,8 +491,8 @@ class ScenarioDriver:
             hand_touching = ((HAND_BODIES[0], "rail") in contacts.pairs,
                              (HAND_BODIES[1], "rail") in contacts.pairs)
             for i, on in enumerate(hand_touching):  # the rail's surface where the hand is
-                ctl.set_push_normal(i, reader.surface_normal(d, HAND_BODIES[i], "rail")
-                                    if on else None)
+                ctl.set_push_normal(i, reader.surface_normal(d, HAND_BODIES[i], "rail",
+                                                             rail_normal[i]) if on else None)
             step_k = k if tracker is not None else len(self.commands)
             hanging = swing is not None and swing.held
             new = fall.observe(step_k, float(d.time), d, contacts, hanging=hanging)
