@@ -9,10 +9,19 @@ solving is on and the closest primal-feasible point (least constraint violation)
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import proxsuite
 
 _PQP = proxsuite.proxqp
+SIMD_BUILD = not proxsuite.proxqp.__name__.startswith("proxsuite.proxsuite_pywrap.")
+"""True when proxsuite was imported before wbl_mujoco and runs its AVX build (results then
+depend on memory alignment, see ``wbl_mujoco/__init__.py``)."""
+if SIMD_BUILD:
+    logging.getLogger(__name__).warning(
+        "proxsuite was imported before wbl_mujoco: its %s build makes runs irreproducible",
+        proxsuite.proxqp.__name__.split(".")[1])
 _SOLVED = _PQP.QPSolverOutput.PROXQP_SOLVED
 _CLOSEST = _PQP.QPSolverOutput.PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE
 _WARM = _PQP.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT

@@ -112,10 +112,14 @@ def extract(sol: Solution) -> tuple[Automaton, ExtractionStats]:
     names = [v.name for v in enc.spec.variables.values()]
     states: list[State] = []
     index: dict[tuple, int] = {}
+    found = []
     for bits in bdd.pick_iter(reach, care_vars=set(current)):
         val = enc.decode(bits, names)
         goal = int(enc.decode(bits, [GOAL])[GOAL])
-        key = (*val.values(), goal)
+        found.append(((*val.values(), goal), val, goal))
+    # numbered in value order: pick_iter's order follows the BDD's variable order, which
+    # dynamic reordering (over Python sets of names) changes with the hash seed
+    for key, val, goal in sorted(found, key=lambda f: tuple(map(str, f[0]))):
         index[key] = len(states)
         states.append(State(len(states), val, goal))
     initial = sorted(
