@@ -119,7 +119,9 @@ class WholeBodyQP:
         self._jf = np.zeros((self.nf, nv))
         self._f_ref = np.zeros(self.nf)
         self._force_slices: list[slice] = []
-        self._force_rows: dict[str, tuple[slice, slice]] = {}  # name -> (rows, force columns)
+        # point contact name -> (contact, its force rows, its force columns, the normal its
+        # rows hold here: a contact object may be shared with the QPs of other support sets)
+        self._point_rows: dict[str, tuple[PointContact, slice, slice, np.ndarray]] = {}
         self._normal_rows: list[tuple[np.ndarray, float]] = []  # (rows, the contact's fmin)
         row, col = 0, nv
         for c in self.contacts:
@@ -131,7 +133,9 @@ class WholeBodyQP:
             self._l[row : row + k] = lo
             self._u[row : row + k] = hi
             self._force_slices.append(slice(col - nv, col - nv + c.force_dim))
-            self._force_rows[c.name] = (slice(row, row + k), slice(col, col + c.force_dim))
+            if isinstance(c, PointContact):
+                self._point_rows[c.name] = (c, slice(row, row + k),
+                                            slice(col, col + c.force_dim), c.normal.copy())
             row += k
             col += c.force_dim
         self._tau_rows = slice(n_force_in, self.n_in)
@@ -187,13 +191,16 @@ class WholeBodyQP:
         """Turn the unilateral point contact ``name``'s friction pyramid to ``normal`` (world)
         and rewrite its force rows (:meth:`PointContact.set_normal`; the contact set and the
         problem's dimensions stay)."""
-        rows = self._force_rows.get(name)
-        contact = next((c for c in self.contacts if c.name == name), None)
-        if rows is None or not isinstance(contact, PointContact):
+        entry = self._point_rows.get(name)
+        if entry is None:
             raise WblError(f"whole-body QP: no point contact {name!r} in {self.names}")
-        contact.set_normal(normal)
-        r, cols = rows
-        self._c[r, cols] = contact.force_inequalities()[0]
+        contact, rows, cols, held = entry
+        n = np.asarray(normal, dtype=np.float64)
+        if n.shape == held.shape and np.array_equal(n, held):
+            return  # this QP's rows already hold it (the nominal normal, tick after tick)
+        contact.set_normal(n)
+        self._c[rows, cols] = contact.force_inequalities()[0]
+        held[:] = contact.normal
 
     def set_previous_torques(self, tau: npt.ArrayLike) -> None:
         """Torques used by the fallback when the first solve of this QP fails."""
