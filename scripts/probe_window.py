@@ -60,10 +60,12 @@ def main() -> int:
     ap.add_argument("--top", type=int, default=4, help="QP task costs to show")
     ap.add_argument("--planner", choices=PLANNERS, default="automaton")
     ap.add_argument("--csv", default=None, help="write every field here")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="replaces the file's seed (draws a [random] file's sequence)")
     a = ap.parse_args()
     try:  # bad input: one line and exit 2, before the run
         probe = WindowProbe(a.t0, a.t1, a.every, a.top)
-        scenario = load_scenario(Path(a.scenario))
+        scenario = load_scenario(Path(a.scenario), seed=a.seed)
         if a.csv is not None:  # checked without creating it: no empty file if the run fails
             out = Path(a.csv)
             if out.is_dir() or not out.parent.is_dir() or not os.access(out.parent, os.W_OK):

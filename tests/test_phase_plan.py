@@ -385,3 +385,43 @@ def test_random_scenarios_plan_inside_every_cell_with_bounded_sway(seed: int) ->
             tr = next(t for t in sc.treads if t.x_start <= c.position[0] <= t.x_end)
             assert not tr.crack and c.position[2] == pytest.approx(tr.height)
             assert tr.x_start + 0.11 - 1e-9 <= c.position[0] <= tr.x_end - 0.11 + 1e-9
+
+
+def _first_step_into_a_stop():
+    """A 0.5 m first step onto tread 1, a stop there (a human on tread 2), a walk on."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.0, 0.6, False, None),
+                          (0.0, 0.6, False, 1.0), (0.0, 0.6, False, None),
+                          (0.0, 0.6, False, None)])
+    commands = [cmd(0, E.MU, Keyframe(1, 0), 0, 1), cmd(1, E.HA, STOP, 1, 1),
+                cmd(2, E.MU, Keyframe(1, 1), 1, 2), cmd(3, E.MU, Keyframe(1, 1), 2, 3)]
+    return treads, commands
+
+
+def test_a_first_step_into_a_stop_swings_long_enough() -> None:
+    treads, commands = _first_step_into_a_stop()
+    need = PlannerParams().stop_entry_swing_s
+    out = {}
+    for key, pars in (("off", PlannerParams(stop_entry_swing_s=0.0)),
+                      ("default", PlannerParams()),
+                      ("uncapped", PlannerParams(stop_decel_max=10.0))):
+        p = plan_steps(commands, treads, GRID, pars)
+        st = p.steps[0]
+        sw = p.foot_swing(1 - st.stance, st.t_end - 1e-6)
+        assert sw is not None and sw.t1 == pytest.approx(st.t_end)
+        # the stop's step stays in its cell; its braking is constant up to rest
+        stop = p.steps[1]
+        cell = GRID.cell(stop.command.q)
+        assert cell.l_lo <= stop.step_length <= cell.l_hi
+        braking = []
+        for t in np.linspace(stop.t_start, stop.t_end, 2000):
+            _, vel, acc = p.com(t)
+            if vel[0] < 1e-9:
+                break
+            braking.append(-acc[0])
+        assert braking and max(braking) == pytest.approx(min(braking), abs=1e-6)
+        out[key] = (sw.t1 - sw.t0, max(braking))
+    assert out["off"][0] < 0.2 and out["off"][1] == pytest.approx(PlannerParams().stop_decel)
+    # the rule asks for more braking than the cap allows here: the cap, a longer swing
+    assert out["default"][1] == pytest.approx(PlannerParams().stop_decel_max)
+    assert out["off"][0] + 0.05 < out["default"][0] < need
+    assert out["uncapped"][0] == pytest.approx(need, abs=1e-3)

@@ -23,6 +23,15 @@ class PlannerParams:
         double_support_s: the trailing foot lifts this long after a contact switch.
         swing_clearance: the swing sole passes this far above the highest tread it crosses.
         stop_decel: SLM deceleration to rest.
+        stop_entry_swing_s: the swing of a step into a stop lasts at least this long: the
+            stop's deceleration rises (to at most ``stop_decel_max``) until the switch into it
+            comes that late. A first step (its swing starts at the launch's apex) into a stop
+            had 0.14 s for 0.63 m and 0.23 s for 0.87 m in random_50 draws 1 and 14 (landed
+            0.14 m short; fell); at 0.3 s draw 14's step lands in its cell, at 0.4 s draw 1's
+            stop falls. Walking steps into a stop swing 0.5-0.6 s and are not changed (0: off).
+        stop_decel_max: the most that rise may reach: at rest 5 cm behind its stance sole's
+            centre, a CoM at the walking height 0.73 m decelerated at 2.2 m/s^2 has its CoP
+            0.16 m ahead, inside the toe edge (0.12 m ahead of the sole centre).
         slm_rest_offset: SLM rest position relative to the stance foot (x).
         stop_step: where the free foot closes in a stop, ahead of the stance foot (x).
         close_s: duration of the closing swing of the free foot while at rest.
@@ -69,6 +78,8 @@ class PlannerParams:
     double_support_s: float = 0.05
     swing_clearance: float = 0.08
     stop_decel: float = 1.0
+    stop_entry_swing_s: float = 0.3
+    stop_decel_max: float = 2.2
     slm_rest_offset: float = -0.05
     stop_step: float = 0.15
     close_s: float = 0.6
@@ -97,10 +108,14 @@ class PlannerParams:
     g: float = geo.GRAVITY
 
     def __post_init__(self) -> None:
-        for name in ("com_height", "hip_width", "stop_decel", "close_s", "mass", "mu", "g",
+        for name in ("com_height", "hip_width", "stop_decel", "stop_decel_max", "close_s",
+                     "mass", "mu", "g",
                      "handle_height", "blend_halfwidth", "reach_s", "launch_fraction"):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"PlannerParams.{name} must be > 0, got {getattr(self, name)}")
+        if self.stop_entry_swing_s < 0.0:
+            raise ValueError("PlannerParams.stop_entry_swing_s must be >= 0, got "
+                             f"{self.stop_entry_swing_s}")
         if self.riser_clearance < 0.0:
             raise ValueError("PlannerParams.riser_clearance must be >= 0, got "
                              f"{self.riser_clearance}")

@@ -13,6 +13,7 @@ then ``end_hold_s`` more at rest at that stop's rest position. The steps are wal
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from wbl_mujoco.phase_space.errors import PlanError
@@ -66,13 +67,33 @@ def _entry_velocity(lay: Layout, j: int) -> float:
     return lay.v[j]
 
 
-def _stop_decel(lay: Layout, j: int, rest: float, p) -> float:
+def _stop_decel(lay: Layout, j: int, rest: float, p, curve: tuple[float, float, float] | None
+                ) -> float:
     """Stop deceleration [m/s^2] of an SLM entered from step j-1: ``stop_decel``, raised when
     needed so that the stop branch xd^2 = 2 a (rest - x) starts above the previous step's apex
-    (then the two curves cross between its foot and the rest position)."""
+    (then the two curves cross between its foot and the rest position), and so that step
+    j-1's swing lasts at least ``stop_entry_swing_s`` (at most ``stop_decel_max``).
+
+    ``curve`` is (x [m], xd [m/s], omega [rad/s]) where step j-1's pendulum curve starts (its
+    swing foot lifts ``double_support_s`` later): its hyperbola about x_b = X[j-1] passes
+    x(T) = x_b + (x - x_b) cosh(w T) + (xd / w) sinh(w T) a time T later, and the stop branch
+    through that point has a = xd(T)^2 / (2 (rest - x(T))). Step 0's curve starts at its apex,
+    so a step 0 into a stop had the shortest swings: 0.14 s for 0.63 m in a random_50 draw
+    (the foot landed 0.14 m short), 0.23 s for 0.87 m in another (it fell)."""
     x_b, v2 = lay.X[j - 1], lay.v[j - 1] ** 2
     d = rest - x_b
-    return max(p.stop_decel, 1.5 * v2 / (2.0 * d)) if d > 0 else p.stop_decel
+    if d <= 0:
+        return p.stop_decel
+    a = max(p.stop_decel, 1.5 * v2 / (2.0 * d))
+    if curve is not None and p.stop_entry_swing_s > 0.0:
+        x0, xd0, w = curve
+        wt = w * (p.double_support_s + p.stop_entry_swing_s)
+        ch, sh = math.cosh(wt), math.sinh(wt)
+        x_t = x_b + (x0 - x_b) * ch + xd0 / w * sh
+        xd_t = (x0 - x_b) * w * sh + xd0 * ch
+        if x_t < rest:
+            a = max(a, min(xd_t * xd_t / (2.0 * (rest - x_t)), p.stop_decel_max))
+    return a
 
 
 def _hyperbola(lay: Layout, j: int, omega: float) -> PIPM:
@@ -86,17 +107,19 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
     K = len(lay.modes)
     final_rest = lay.X[K] + p.slm_rest_offset
 
-    def entry(j: int) -> tuple[LocomotionMode, float]:
-        """Entry curve of step j (j == K: the final stop) and the bracket end [m]."""
+    def entry(j: int, curve: tuple[float, float, float] | None = None
+              ) -> tuple[LocomotionMode, float]:
+        """Entry curve of step j (j == K: the final stop) and the bracket end [m]; ``curve``:
+        see :func:`_stop_decel`."""
         if j == K:
             m = SLM()
-            m.set_parameters(final_rest, _stop_decel(lay, j, final_rest, p), 0.0,
+            m.set_parameters(final_rest, _stop_decel(lay, j, final_rest, p, curve), 0.0,
                              (final_rest, 0.0))
             return m, final_rest
         if lay.modes[j] is Mode.SLM:
             m = SLM()
             rest = lay.X[j] + p.slm_rest_offset
-            decel = _stop_decel(lay, j, rest, p) if j > 0 else p.stop_decel
+            decel = _stop_decel(lay, j, rest, p, curve) if j > 0 else p.stop_decel
             # the last stop of a plan that ends in it: no launch (exit at rest)
             out = (rest, 0.0) if j == K - 1 and lay.end_in_stop else \
                 (lay.X[j + 1], _entry_velocity(lay, j + 1))
@@ -136,12 +159,15 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         state = (lay.X[0], _entry_velocity(lay, 0))
         knots.append((lay.X[0], True))
     t_launch = (p.initial_hold_s, t)
+    entered: dict[int, tuple[LocomotionMode, float]] = {}
     for k in range(K):
         st = times[k]
         st.t_in = 0.0 if k == 0 else t
         st.t_curve = t
-        nxt, hi = entry(k + 1)
         pk = lay.modes[k]
+        walking = pk in (Mode.PIPM, Mode.MMCM)
+        nxt, hi = entry(k + 1, (state[0], state[1], omega[k]) if walking else None)
+        entered[k + 1] = (nxt, hi)  # a stop keeps the deceleration its switch was found with
         if pk in (Mode.PIPM, Mode.MMCM):
             m = MMCM() if pk is Mode.MMCM else PIPM()
             m.set_parameters(lay.X[k], omega[k])
@@ -154,7 +180,7 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
                 mmcm[k] = (state[0], state[1], s_out.x, s_out.xd)
             knots.append((x_out, True))
         else:  # SLM
-            m, rest = entry(k)
+            m, rest = entered.get(k) or entry(k)
             m.set_initial_state(*state)
             d_stop, d_hold, d_launch = m.durations()
             add(k, m, t, m.total_s, Mode.SLM,
@@ -178,7 +204,7 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         return Sagittal(pieces, segments, times, knots, t_launch, t, t + p.end_hold_s, rest,
                         mmcm)
     # final stop
-    fin, _ = entry(K)
+    fin, _ = entered.get(K) or entry(K)
     fin.set_initial_state(*state)
     d_stop = fin.durations()[0]
     hold = 2 * p.settle_s + p.close_s + p.end_hold_s
