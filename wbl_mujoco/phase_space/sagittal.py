@@ -168,7 +168,7 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         walking = pk in (Mode.PIPM, Mode.MMCM)
         nxt, hi = entry(k + 1, (state[0], state[1], omega[k]) if walking else None)
         entered[k + 1] = (nxt, hi)  # a stop keeps the deceleration its switch was found with
-        if pk in (Mode.PIPM, Mode.MMCM):
+        if walking:
             m = MMCM() if pk is Mode.MMCM else PIPM()
             m.set_parameters(lay.X[k], omega[k])
             m.set_initial_state(*state)
