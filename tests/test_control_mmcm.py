@@ -243,11 +243,12 @@ def _run(driver: ScenarioDriver, duration: float | None) -> tuple[DriveResult, l
 
 @pytest.mark.sim
 @pytest.mark.xfail(strict=False, reason=(
-    "passed on its own branch (numbers in the docstring); merged with the moderate-stairs "
-    "walking gains (swing-foot weight 30 instead of 100, CoM kp 150/kd 70, pelvis IK task) "
-    "the swing foot does not clear the 0.15 m riser: step 0 lands at x = 0.413 m, z = 0.263 "
-    "(planned 0.6, 0.15), contact mismatch 0.109 s, ~90 QP fallbacks, fall in step 1 "
-    "(a swing-foot weight of 100 around the push does not fix it)"))
+    "passed on its own branch (numbers in the docstring); with the moderate-stairs walking "
+    "gains (swing-foot weight 30 instead of 100, CoM kp 150/kd 70, pelvis IK task) the swing "
+    "foot is late: at the step's end (1.064 s) the sole is at (0.591, 0.113, 0.249), 0.10 m "
+    "above tread 1 (planned 0.6, 0.15); apex 0.565 m/s and length 0.591 m in their cell, "
+    "contact mismatch 0.024 s, no QP failure, no fall within 1.1 s (session 11: the first "
+    "step's push point; before it landed at x = 0.413, z = 0.263 with ~90 QP fallbacks)"))
 def test_huge_rise_step_pushes_on_the_rail() -> None:
     """Step 0 (hu, lh_ah): the hind (right) hand lands on the rail top and pushes while the
     left foot climbs 0.15 m onto tread 1. Measured: the hand joins the support on its touch at

@@ -425,3 +425,25 @@ def test_a_first_step_into_a_stop_swings_long_enough() -> None:
     assert out["default"][1] == pytest.approx(PlannerParams().stop_decel_max)
     assert out["off"][0] + 0.05 < out["default"][0] < need
     assert out["uncapped"][0] == pytest.approx(need, abs=1e-3)
+
+
+def test_a_first_huge_rise_pushes_about_the_middle_of_its_com_travel() -> None:
+    """A plan's first step starts at the launch's apex over its foothold: its hind hand pushes
+    relative to the middle of the CoM's travel over the step; a huge rise inside a walk pushes
+    relative to its stance foothold (``limbs.PUSH_OFFSETS``)."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.15, 0.6, False, None),
+                          (0.0, 0.6, False, None), (0.15, 0.6, False, None),
+                          (0.0, 0.6, False, None), (0.0, 0.6, False, None)])
+    commands = [cmd(0, E.HU, Keyframe(1, 1), 0, 1), cmd(1, E.MU, Keyframe(1, 1), 1, 2),
+                cmd(2, E.HU, Keyframe(1, 1), 2, 3), cmd(3, E.MU, Keyframe(1, 1), 3, 4),
+                cmd(4, E.MU, Keyframe(1, 1), 4, 5)]
+    p = plan_steps(commands, treads, GRID)
+    hands = sorted((c for c in p.contact_schedule if c.limb.endswith("hand")),
+                   key=lambda c: c.t0)
+    assert len(hands) == 2
+    first, inside = p.steps[0], p.steps[2]
+    x_switch = p.com(first.t_end)[0][0]
+    middle = 0.5 * (first.foothold[0] + x_switch)
+    assert middle - first.foothold[0] > 0.1  # the first step's CoM travels ahead of its foot
+    assert hands[0].position[0] == pytest.approx(middle + limbs.PUSH_OFFSETS[0])
+    assert hands[1].position[0] == pytest.approx(inside.foothold[0] + limbs.PUSH_OFFSETS[0])

@@ -75,7 +75,16 @@ nearest first: at the step's start the CoM is about 0.3 m behind the foothold, a
 and the hand slid off the rail."""
 
 PUSH_OFFSETS = (-0.15, 0.0, 0.15)
-"""Push points tried for ``*_ah`` (a huge rise) [m], relative to the stance foothold."""
+"""Push points tried for ``*_ah`` (a huge rise) [m], in this order, relative to the stance
+foothold, or in a plan's first step to the middle of the CoM's travel over it. The push lasts
+the whole step; within a walk the step starts 0.3 m behind the foothold and switches 0.3 m
+past it, but a first step starts at the launch's apex over the foothold, the middle of its
+travel 0.15 m ahead. Pushing 0.15 m behind the foothold there (stairs_huge's first step), the
+arm ended behind the body at its shoulder pitch and roll limits, the shoulder, elbow and
+stance ankle torques saturated, and 55-80 QPs came out primal infeasible (0.86-0.94 s) before
+a forearm touched the rail. About the middle in every step, paper_fig6's pushes move by up to
+5 cm and it fails at step 4 from 3 of 4 perturbed starts (a forearm on a rail post after the
+first swing; 0 of 4 before)."""
 
 
 def _side(foot: int) -> float:
@@ -282,13 +291,17 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
         st = sag.times[k]
         if cmd.p is Mode.MMCM:
             first = pick(stance_foot(k), st.t_curve)
-            offsets = PUSH_OFFSETS if cmd.s is SysAction.LH_AH else BRACE_OFFSETS
+            push = cmd.s is SysAction.LH_AH
+            offsets = PUSH_OFFSETS if push else BRACE_OFFSETS
+            base = lay.X[k]
+            if push and k == 0 and lay.modes[0] is not Mode.SLM:  # from the launch's apex
+                base = 0.5 * (sag.mmcm[k][0] + sag.mmcm[k][2])
             t_rel = st.t_out
             if cmd.s is SysAction.LH_AF:
                 t_rel = st.t_curve + min(BRACE_HOLD_S, BRACE_RELEASE * (st.t_out - st.t_curve))
             best: tuple | PlanError | None = None
             for h, dx in [(h, dx) for h in (first, 1 - first) for dx in offsets]:
-                xh = lay.X[k] + dx
+                xh = base + dx
                 # on a rail segment: over a tread with a surface, clear of its ends
                 under = [tr for tr in treads if not tr.crack
                          and tr.x_start + 0.05 <= xh <= tr.x_end - 0.05]
