@@ -294,7 +294,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             push = cmd.s is SysAction.LH_AH
             offsets = PUSH_OFFSETS if push else BRACE_OFFSETS
             base = lay.X[k]
-            if push and k == 0 and lay.modes[0] is not Mode.SLM:  # from the launch's apex
+            if push and k == 0:  # a first step starts at the launch's apex
                 base = 0.5 * (sag.mmcm[k][0] + sag.mmcm[k][2])
             t_rel = st.t_out
             if cmd.s is SysAction.LH_AF:
