@@ -13,7 +13,6 @@ then ``end_hold_s`` more at rest at that stop's rest position. The steps are wal
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from wbl_mujoco.phase_space.errors import PlanError
@@ -67,32 +66,26 @@ def _entry_velocity(lay: Layout, j: int) -> float:
     return lay.v[j]
 
 
-def _stop_decel(lay: Layout, j: int, rest: float, p, curve: tuple[float, float, float] | None
-                ) -> float:
+def _stop_decel(lay: Layout, j: int, rest: float, p, before: LocomotionMode | None) -> float:
     """Stop deceleration [m/s^2] of an SLM entered from step j-1: ``stop_decel``, raised when
     needed so that the stop branch xd^2 = 2 a (rest - x) starts above the previous step's apex
     (then the two curves cross between its foot and the rest position), and so that step
     j-1's swing lasts at least ``stop_entry_swing_s`` (at most ``stop_decel_max``).
 
-    ``curve`` is (x [m], xd [m/s], omega [rad/s]) where step j-1's pendulum curve starts (its
-    swing foot lifts ``double_support_s`` later): its hyperbola about x_b = X[j-1] passes
-    x(T) = x_b + (x - x_b) cosh(w T) + (xd / w) sinh(w T) a time T later, and the stop branch
-    through that point has a = xd(T)^2 / (2 (rest - x(T))). Step 0's curve starts at its apex,
-    so a step 0 into a stop had the shortest swings: 0.14 s for 0.63 m in a random_50 draw
-    (the foot landed 0.14 m short), 0.23 s for 0.87 m in another (it fell)."""
+    ``before`` is step j-1's pendulum from the start of its curve (its swing foot lifts
+    ``double_support_s`` later): the stop branch through its state (x, xd) at T = that lift
+    plus ``stop_entry_swing_s`` has a = xd^2 / (2 (rest - x)). Step 0's curve starts at its
+    apex, so a step 0 into a stop had the shortest swings: 0.14 s for 0.63 m in a random_50
+    draw (the foot landed 0.14 m short), 0.23 s for 0.87 m in another (it fell)."""
     x_b, v2 = lay.X[j - 1], lay.v[j - 1] ** 2
     d = rest - x_b
     if d <= 0:
         return p.stop_decel
     a = max(p.stop_decel, 1.5 * v2 / (2.0 * d))
-    if curve is not None and p.stop_entry_swing_s > 0.0:
-        x0, xd0, w = curve
-        wt = w * (p.double_support_s + p.stop_entry_swing_s)
-        ch, sh = math.cosh(wt), math.sinh(wt)
-        x_t = x_b + (x0 - x_b) * ch + xd0 / w * sh
-        xd_t = (x0 - x_b) * w * sh + xd0 * ch
-        if x_t < rest:
-            a = max(a, min(xd_t * xd_t / (2.0 * (rest - x_t)), p.stop_decel_max))
+    if before is not None and p.stop_entry_swing_s > 0.0:
+        s = before.state(p.double_support_s + p.stop_entry_swing_s)
+        if s.x < rest:
+            a = max(a, min(s.xd * s.xd / (2.0 * (rest - s.x)), p.stop_decel_max))
     return a
 
 
@@ -107,19 +100,18 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
     K = len(lay.modes)
     final_rest = lay.X[K] + p.slm_rest_offset
 
-    def entry(j: int, curve: tuple[float, float, float] | None = None
-              ) -> tuple[LocomotionMode, float]:
-        """Entry curve of step j (j == K: the final stop) and the bracket end [m]; ``curve``:
+    def entry(j: int, before: LocomotionMode | None = None) -> tuple[LocomotionMode, float]:
+        """Entry curve of step j (j == K: the final stop) and the bracket end [m]; ``before``:
         see :func:`_stop_decel`."""
         if j == K:
             m = SLM()
-            m.set_parameters(final_rest, _stop_decel(lay, j, final_rest, p, curve), 0.0,
+            m.set_parameters(final_rest, _stop_decel(lay, j, final_rest, p, before), 0.0,
                              (final_rest, 0.0))
             return m, final_rest
         if lay.modes[j] is Mode.SLM:
             m = SLM()
             rest = lay.X[j] + p.slm_rest_offset
-            decel = _stop_decel(lay, j, rest, p, curve) if j > 0 else p.stop_decel
+            decel = _stop_decel(lay, j, rest, p, before) if j > 0 else p.stop_decel
             # the last stop of a plan that ends in it: no launch (exit at rest)
             out = (rest, 0.0) if j == K - 1 and lay.end_in_stop else \
                 (lay.X[j + 1], _entry_velocity(lay, j + 1))
@@ -165,13 +157,12 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         st.t_in = 0.0 if k == 0 else t
         st.t_curve = t
         pk = lay.modes[k]
-        walking = pk in (Mode.PIPM, Mode.MMCM)
-        nxt, hi = entry(k + 1, (state[0], state[1], omega[k]) if walking else None)
-        entered[k + 1] = (nxt, hi)  # a stop keeps the deceleration its switch was found with
-        if walking:
+        if pk in (Mode.PIPM, Mode.MMCM):
             m = MMCM() if pk is Mode.MMCM else PIPM()
             m.set_parameters(lay.X[k], omega[k])
             m.set_initial_state(*state)
+            nxt, hi = entry(k + 1, m)
+            entered[k + 1] = (nxt, hi)  # a stop keeps the deceleration its switch was found with
             x_out = contact_switch(m, nxt, lay.X[k], hi)
             dur = m.time_to(x_out)
             add(k, m, t, dur, pk)
