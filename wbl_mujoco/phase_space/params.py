@@ -109,8 +109,8 @@ class PlannerParams:
 
     def __post_init__(self) -> None:
         for name in ("com_height", "hip_width", "stop_decel", "stop_decel_max", "close_s",
-                     "mass", "mu", "g",
-                     "handle_height", "blend_halfwidth", "reach_s", "launch_fraction"):
+                     "mass", "mu", "g", "handle_height", "blend_halfwidth", "reach_s",
+                     "launch_fraction"):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"PlannerParams.{name} must be > 0, got {getattr(self, name)}")
         if self.stop_entry_swing_s < 0.0:
