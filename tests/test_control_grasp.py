@@ -113,7 +113,15 @@ def _excluded(model):
 @pytest.fixture(scope="module")
 def swing_run(scenario):
     swing = HandleSwing(scenario)
-    return swing, swing.run(4.0)
+    free = swing.index.grasp_sites[1 - swing.hand]
+    swing.free_hand_after_release = []  # (3,) free hand minus pelvis [m], per tick
+
+    def record(t: float, data: mujoco.MjData, phase: str) -> None:
+        if phase in ("recover", "stand"):
+            swing.free_hand_after_release.append(
+                data.site_xpos[free] - data.xpos[swing.index.root_body])
+
+    return swing, swing.run(4.0, on_tick=record)
 
 
 def test_swing_lands_on_the_far_tread(swing_run):
@@ -140,6 +148,19 @@ def test_swing_lands_on_the_far_tread(swing_run):
     assert np.linalg.norm(swing.controller.kin.com_velocity()) < 0.02
     # the arm's own torques held the robot while it hung (not a passive, torque-free arm)
     assert res.peak_arm_torque_ratio > 0.3
+
+
+def test_the_free_hand_comes_down_beside_its_hip_after_the_release(swing_run):
+    """From the release on, the hand that did not grasp has a reference down beside its own
+    hip. Without one (the posture task alone) it went up to 0.94 m above the pelvis and 0.45 m
+    out to its side (paper_fig6: its forearm then came within 4 cm of a rail post)."""
+    swing, _ = swing_run
+    rel = np.array(swing.free_hand_after_release)
+    assert len(rel) > 1000
+    side = 1.0 if swing.hand == 1 else -1.0  # the free hand's side: +y for the left hand
+    assert np.max(rel[:, 2]) < 0.5, np.max(rel[:, 2])
+    assert np.max(side * rel[:, 1]) < 0.4, np.max(side * rel[:, 1])
+    assert 0.1 < side * rel[-1, 1] < 0.3 and rel[-1, 2] < 0.0, rel[-1]
 
 
 def test_swing_without_grasp_falls(scenario):

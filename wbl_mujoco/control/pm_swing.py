@@ -194,7 +194,8 @@ class SwingTimes:
         hold: feet landed, hand still holding (the CoM keeps its touchdown velocity toward a
             point over the heels, cubic Hermite), then the hand releases.
         recover: after the release, from its state then, the CoM comes to rest at its target
-            (cubic Hermite) and the arm goes down (min-jerk).
+            (cubic Hermite) and both hands come down beside their hips (min-jerk, from where
+            they were at the release).
         stand: standing still at the end.
     """
 
@@ -518,6 +519,7 @@ class PendulumSwing:
                 ctl.apply_gains(self.landed_gains)
             held = False
             self._release_hand = data.site_xpos[idx.grasp_sites[self.hand]].copy()
+            self._free_hand = data.site_xpos[idx.grasp_sites[1 - self.hand]].copy()
             self._com_release = ctl.kin.com.copy()
             self._vcom_release = ctl.kin.com_velocity().copy()
             self._torso_release = data.xmat[idx.torso_body].reshape(3, 3).copy()
@@ -585,6 +587,11 @@ class PendulumSwing:
             if ph is SwingPhase.RECOVER:  # standing: the posture takes the arm home
                 hands[hand] = FrameReference(self._release_hand
                                              + s * (low - self._release_hand))
+                # the free arm comes down beside its own hip: left to the posture task, the
+                # QP spends it on momentum and it ends 0.3 m outboard, by the rail posts
+                free_low = np.r_[low[0], self._rest[1] - side * ARM_DOWN_Y, low[2]]
+                hands[1 - hand] = FrameReference(self._free_hand
+                                                 + s * (free_low - self._free_hand))
             r0 = self._torso_release
             torso = r0 @ pin.exp3(s * pin.log3(r0.T @ _level(r0)))
         if ph is SwingPhase.SWING:
