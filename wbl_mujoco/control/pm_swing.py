@@ -588,7 +588,7 @@ class PendulumSwing:
                 hands[hand] = FrameReference(self._release_hand
                                              + s * (low - self._release_hand))
                 # the free arm comes down beside its own hip: left to the posture task, the
-                # QP spends it on momentum and it ends 0.3 m outboard, by the rail posts
+                # QP spent it on momentum (up to 0.94 m above the pelvis, out by the rail posts)
                 free_low = np.r_[low[0], self._rest[1] - side * ARM_DOWN_Y, low[2]]
                 hands[1 - hand] = FrameReference(self._free_hand
                                                  + s * (free_low - self._free_hand))
