@@ -4,7 +4,8 @@ over a time window.
 Runs ``wbl run``'s closed loop on SCENARIO and, for simulated time in [T0, T1], records every
 ``--every``-th control tick with :class:`wbl_mujoco.run.probe.WindowProbe` (the fields are
 described there). Prints a compact table (lateral and sagittal CoM against reference, the
-support feet's CoP, torso roll, contacts other than the soles, the largest QP task costs) and
+support feet's CoP, torso roll, each foot's sole corners in contact and sole yaw, contacts
+other than the soles, the largest QP task costs) and
 with ``--csv`` writes every field. The run is the unperturbed one (see
 ``scripts/perturbed_starts.py`` for how much single runs vary).
 
@@ -40,13 +41,15 @@ def _f(x: float, width: int = 6, digits: int = 3) -> str:
 def table(rows: list[dict]) -> str:
     """The compact per-sample table of ``rows`` (WindowProbe rows)."""
     lines = ["     t  k  support              com_y  ref_y   vx  ref_vx    vy  ref_vy"
-             "  copL_y copR_y  roll  contacts | tasks"]
+             "  copL_y copR_y  roll  cLR  yawL  yawR  contacts | tasks"]
     for r in rows:
         lines.append(
             f"{r['t']:6.2f} {r['step']:>2}  {r['support'][:19]:<19} {_f(r['com_y'])} "
             f"{_f(r['com_ref_y'])} {_f(r['vcom_x'], 5, 2)} {_f(r['vcom_ref_x'], 6, 2)} "
             f"{_f(r['vcom_y'], 5, 2)} {_f(r['vcom_ref_y'], 6, 2)}  {_f(r['cop_left_y'])} "
-            f"{_f(r['cop_right_y'])} {_f(r['torso_roll'], 5, 1)}  {r['contacts'] or '-'} | "
+            f"{_f(r['cop_right_y'])} {_f(r['torso_roll'], 5, 1)}  "
+            f"{r['corners_left']}{r['corners_right']:<2} {_f(r['sole_left_yaw'], 5, 1)} "
+            f"{_f(r['sole_right_yaw'], 5, 1)}  {r['contacts'] or '-'} | "
             f"{r['tasks']}")
     return "\n".join(lines)
 

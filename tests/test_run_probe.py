@@ -80,3 +80,7 @@ def test_the_probe_samples_its_window_of_a_run() -> None:
         feet = [s for s in ("left", "right") if f"{s}_foot" in r["support"]]
         assert feet and all(math.isfinite(r[f"cop_{s}_y"]) for s in feet)
         assert r[f"fz_{feet[0]}"] > 300.0
+        # a stance sole on the tread heading +x; the CoP often at its toe edge, so 2-4 of its
+        # corners in contact (the heel's unloaded corners lift off), never one
+        assert all(2 <= r[f"corners_{s}"] <= 4 and abs(r[f"sole_{s}_yaw"]) < 2.0 for s in feet)
+        assert all(r[f"corners_{s}"] in (0, 1, 2, 3, 4) for s in ("left", "right"))

@@ -7,6 +7,8 @@ simulated time t in [t0, t1] it records (world frame, SI units):
 - the step and the QP's support set;
 - the CoM [m] and its velocity [m/s], each against its reference;
 - per foot in the support, the CoP of the QP's corner forces [m] and their normal sum [N];
+- per foot, its sole's yaw [deg] and how many of its four sole corners MuJoCo has in contact
+  (a stance sole on one corner is a free pivot: it spins and slides);
 - the torso's roll, pitch and yaw [deg] (R = Rz(yaw) Ry(pitch) Rx(roll));
 - both grasp sites [m] and their references (NaN where a hand has none);
 - the robot-world contacts other than the sole corners'
@@ -42,6 +44,7 @@ COLUMNS: tuple[str, ...] = (
     *_vec_columns("com"), *_vec_columns("com_ref"),
     *_vec_columns("vcom"), *_vec_columns("vcom_ref"),
     "cop_left_x", "cop_left_y", "fz_left", "cop_right_x", "cop_right_y", "fz_right",
+    "sole_left_yaw", "corners_left", "sole_right_yaw", "corners_right",
     "torso_roll", "torso_pitch", "torso_yaw",
     *_vec_columns("hand_left"), *_vec_columns("hand_left_ref"),
     *_vec_columns("hand_right"), *_vec_columns("hand_right_ref"),
@@ -112,6 +115,8 @@ class WindowProbe:
             x, y, fz = (math.nan, math.nan, 0.0) if f is None else corner_cop(
                 f, data.geom_xpos[idx.corner_geoms[i]])
             row.update({f"cop_{side}_x": x, f"cop_{side}_y": y, f"fz_{side}": fz})
+            row[f"sole_{side}_yaw"] = torso_angles(
+                data.site_xmat[idx.sole_sites[i]].reshape(3, 3))[2]
         roll, pitch, yaw = torso_angles(data.xmat[idx.torso_body].reshape(3, 3))
         row.update(torso_roll=roll, torso_pitch=pitch, torso_yaw=yaw)
         for i, side in enumerate(("left", "right")):
@@ -121,22 +126,30 @@ class WindowProbe:
             row.update(zip(_vec_columns(f"hand_{side}_ref"),
                            [math.nan] * 3 if ref is None else map(float, ref.position),
                            strict=True))
-        row["contacts"] = " ".join(self._contacts(driver.model, data, idx))
+        others, corners = self._contacts(driver.model, data, idx)
+        row["contacts"] = " ".join(others)
+        row["corners_left"], row["corners_right"] = corners
         row["tasks"] = " ".join(f"{n}:{c:.3g}" for n, c in
                                 task_costs(ctl.last_tasks, kin, info.qp.dv)[: self.top])
         return row
 
-    def _contacts(self, model: mujoco.MjModel, data: mujoco.MjData, idx: Any) -> list[str]:
+    def _contacts(self, model: mujoco.MjModel, data: mujoco.MjData, idx: Any
+                  ) -> tuple[list[str], tuple[int, int]]:
+        """The robot-world contacts other than the sole corners' (as ``robot/world:N``),
+        and per foot the number of its sole corners in contact."""
         if self._reader is None:
             self._reader = ContactReader(model, idx)
-        skip = set(np.asarray(idx.corner_geoms).ravel().tolist())
+        foot_of = {int(g): k for k, row in enumerate(np.asarray(idx.corner_geoms))
+                   for g in row}
         out, name = [], self._reader.name
+        touching: tuple[set[int], set[int]] = (set(), set())
         for i, robot, world in self._reader.robot_world(data):
-            if robot in skip:
+            if robot in foot_of:
+                touching[foot_of[robot]].add(robot)
                 continue
             mujoco.mj_contactForce(model, data, i, self._force)
             out.append(f"{name(robot)}/{name(world)}:{self._force[0]:.0f}")
-        return out
+        return out, (len(touching[0]), len(touching[1]))
 
 
 def task_costs(tasks: Sequence[Any], kin: Any, dv: np.ndarray) -> list[tuple[str, float]]:
