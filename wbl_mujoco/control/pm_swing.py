@@ -589,7 +589,8 @@ class PendulumSwing:
                                              + s * (low - self._release_hand))
                 # the free arm comes down beside its own hip: left to the posture task, the
                 # QP spent it on momentum (up to 0.94 m above the pelvis, out by the rail posts)
-                free_low = np.r_[low[0], self._rest[1] - side * ARM_DOWN_Y, low[2]]
+                free_low = low.copy()
+                free_low[1] = self._rest[1] - side * ARM_DOWN_Y
                 hands[1 - hand] = FrameReference(self._free_hand
                                                  + s * (free_low - self._free_hand))
             r0 = self._torso_release

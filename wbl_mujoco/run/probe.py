@@ -91,6 +91,7 @@ class WindowProbe:
         self.rows: list[dict[str, Any]] = []
         self._force = np.zeros(6)
         self._reader: ContactReader | None = None
+        self._foot_of: dict[int, int] = {}  # sole corner geom -> foot (0 left, 1 right)
 
     def __call__(self, driver: Any, data: mujoco.MjData) -> None:
         t = float(data.time)
@@ -139,9 +140,9 @@ class WindowProbe:
         and per foot the number of its sole corners in contact."""
         if self._reader is None:
             self._reader = ContactReader(model, idx)
-        foot_of = {int(g): k for k, row in enumerate(np.asarray(idx.corner_geoms))
-                   for g in row}
-        out, name = [], self._reader.name
+            self._foot_of = {int(g): k for k, row in enumerate(np.asarray(idx.corner_geoms))
+                             for g in row}
+        foot_of, out, name = self._foot_of, [], self._reader.name
         touching: tuple[set[int], set[int]] = (set(), set())
         for i, robot, world in self._reader.robot_world(data):
             if robot in foot_of:
