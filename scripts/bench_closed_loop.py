@@ -30,8 +30,8 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 from wbl_mujoco.control.driver import ScenarioDriver  # noqa: E402
-from wbl_mujoco.control.walk_tuning import WALK_COM_HEIGHT  # noqa: E402
-from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps  # noqa: E402
+from wbl_mujoco.control.walk_tuning import WALK_PARAMS  # noqa: E402
+from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps  # noqa: E402
 from wbl_mujoco.run.closed_loop import run_scenario  # noqa: E402
 from wbl_mujoco.world.parse import load_scenario  # noqa: E402
 from wbl_mujoco.world.scene import build_scene  # noqa: E402
@@ -44,7 +44,7 @@ def fixed(path: Path) -> tuple[float, float, bool]:
     sc = load_scenario(path)
     grid = KeyframeGrid(3)
     drv = ScenarioDriver(build_scene(sc), commands_from_steps(intended_steps(sc, grid)), grid,
-                         PlannerParams(com_height=WALK_COM_HEIGHT))
+                         WALK_PARAMS)
     t0 = time.perf_counter()
     r = drv.run()
     return time.perf_counter() - t0, r.sim_s, not r.violations

@@ -33,7 +33,12 @@ from wbl_mujoco.control.references import (
     SupportSet,
     TaskReferences,
 )
-from wbl_mujoco.control.walk_tuning import ARM_POSTURE_WEIGHTS, PUSH_HAND_WEIGHT, PUSH_TORSO_WEIGHT
+from wbl_mujoco.control.walk_tuning import (
+    ARM_POSTURE_WEIGHTS,
+    PUSH_HAND_TAIL,
+    PUSH_HAND_WEIGHT,
+    PUSH_TORSO_WEIGHT,
+)
 from wbl_mujoco.phase_space import KeyframeGrid, commands_from_steps
 from wbl_mujoco.robot.model import ARM_JOINTS, JOINT_NAMES, SIDES, SOLE_SITES
 from wbl_mujoco.world.parse import load_scenario
@@ -173,6 +178,35 @@ def test_human_appears_arms_stay_off_the_rails_and_hang_in_the_final_hold() -> N
     assert clearance[0] > 0.03, clearance
     home = np.array([0.0, 0.08, 0.0, -0.3, 0.0, -0.08, 0.0, -0.3])
     assert np.max(np.abs(final[0] - home)) < 0.2, final[0]
+
+
+def test_the_push_hand_stays_firm_only_while_it_clears_the_rail(driver: ScenarioDriver) -> None:
+    """After a push the hand keeps its firm weight through the departure's sideways clearance
+    (PUSH_HAND_TAIL); its forward swing back to the free offset, still a shaped reference,
+    is tracked with the free hand's weights."""
+    ctl = driver.controller
+    support = SupportSet(left_foot=True, right_foot=True)
+    plain = FrameReference(np.array([0.3, -0.2, 0.8]))
+    refs = TaskReferences(com=CoMReference(np.zeros(3)), hands=(None, plain))
+    saved = driver.push_gate
+    try:
+        gate = HandPushGate([PushContact(1, 1.0, 1.5, (0.5, -0.4, 0.9))], driver.hand_box)
+        driver.push_gate = gate
+        assert PUSH_HAND_TAIL < gate.approach_s
+        driver._gate_hands(1.5 + 0.5 * PUSH_HAND_TAIL, support, refs, (False, False), 1e-3)
+        assert np.allclose(ctl.hand_tasks[1].weight, PUSH_HAND_WEIGHT)
+        assert np.allclose(ctl.posture_task.weight[_arm("right")], ctl.gains.posture_weight)
+        tau = 1.5 + 0.5 * (PUSH_HAND_TAIL + gate.approach_s)
+        _, out = driver._gate_hands(tau, support, refs, (False, False), 1e-3)
+        assert np.allclose(ctl.hand_tasks[1].weight, ctl.gains.hand_weight)
+        assert np.allclose(ctl.posture_task.weight[_arm("right")],
+                           list(ARM_POSTURE_WEIGHTS.values()))
+        assert not ctl.ik.hands_exempt[1]
+        assert not np.allclose(out.hands[1].position, plain.position)  # still departing
+    finally:
+        driver.push_gate = saved
+        driver._gate_hands(0.0, support, TaskReferences(com=CoMReference(np.zeros(3))),
+                           (False, False), 1e-3)
 
 
 def test_a_replan_that_drops_every_push_restores_the_walking_weights(

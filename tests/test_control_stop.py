@@ -38,12 +38,11 @@ import pytest
 from wbl_mujoco.control.drive_result import DriveResult
 from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.control.feedback import StopPosture, TouchdownGate
-from wbl_mujoco.control.walk_tuning import STOP_COM_HEIGHT, WALK_COM_HEIGHT
+from wbl_mujoco.control.walk_tuning import STOP_COM_HEIGHT, WALK_COM_HEIGHT, WALK_PARAMS
 from wbl_mujoco.monitor.relation import CONTACT_TOLERANCE
 from wbl_mujoco.phase_space import (
     KeyframeGrid,
     Plan,
-    PlannerParams,
     commands_from_steps,
     plan_steps,
 )
@@ -63,8 +62,7 @@ GRID = KeyframeGrid(3)
 def _plan() -> tuple[Scenario, Plan]:
     scenario = load_scenario(GATE)
     commands = commands_from_steps(intended_steps(scenario, GRID))
-    return scenario, plan_steps(commands, scenario.treads, GRID,
-                                PlannerParams(com_height=WALK_COM_HEIGHT))
+    return scenario, plan_steps(commands, scenario.treads, GRID, WALK_PARAMS)
 
 
 def test_the_gate_scenario_stops_once_before_the_human() -> None:
@@ -147,7 +145,7 @@ def test_stop_lateral_holds_over_the_stance_foot_and_relaunches_gently() -> None
     walking line keeps its CoP on the rear foot (|y''| < 1 m/s^2; from the middle 2.1 m/s^2).
     The final stop shifts to the middle of the feet, gently, after the closing touchdown."""
     _, plan = _plan()
-    params = PlannerParams(com_height=WALK_COM_HEIGHT)
+    params = WALK_PARAMS
     for st in (s for s in plan.steps if s.command.p is Mode.SLM):
         segs = {s.label: s for s in plan.segments if s.k == st.command.k}
         stance_y = st.foothold[1]

@@ -70,6 +70,7 @@ def test_every_planned_step_lies_in_its_keyframe_cell(plan) -> None:
 
 def test_pipm_orbital_energy_is_conserved_along_each_step(plan) -> None:
     checked = 0
+    assert plan.extras["omega_sagittal"] == plan.extras["omega"]  # cop_roll 0: the paper's
     for st, w in zip(plan.steps, plan.extras["omega"], strict=True):
         if st.command.p is not Mode.PIPM:
             continue
@@ -87,6 +88,45 @@ def test_pipm_orbital_energy_is_conserved_along_each_step(plan) -> None:
         assert 9.81 / w**2 == pytest.approx(z_line - st.foothold[2], abs=1e-9)
         assert 0.8 < z_line - st.foothold[2] < 0.97
     assert checked >= 8
+
+
+def test_a_rolling_cop_keeps_the_keyframes_and_lowers_the_switch_accelerations() -> None:
+    """cop_roll alpha: the sagittal law's implied CoP x - xdd / omega^2 (omega from the CoM
+    height, as the lateral plan's) lies at x_f + alpha (x - x_f), on the heel side while the
+    CoM is behind the foot and on the toe side ahead of it; the apexes stay in their cells,
+    the lateral plan keeps omega, and the largest sagittal acceleration of a walk falls."""
+    treads, commands = mixed()
+    alpha = 0.25
+    base = plan_steps(commands, treads, GRID)
+    rolled = plan_steps(commands, treads, GRID, PlannerParams(cop_roll=alpha))
+    feet = _foot_contacts(rolled)
+    checked = 0
+    for st, w, ws in zip(rolled.steps, rolled.extras["omega"], rolled.extras["omega_sagittal"],
+                         strict=True):
+        assert ws == pytest.approx(w * math.sqrt(1.0 - alpha), rel=1e-12)
+        c = st.command
+        if c.p is not Mode.PIPM:
+            continue
+        xf = st.foothold[0]
+        for seg in [s for s in rolled.segments if s.k == c.k and s.model is Mode.PIPM]:
+            for t in np.linspace(seg.t0, seg.t1, 30)[1:-1]:
+                (x, _, _), _, (xdd, _, _) = rolled.com(t)
+                assert x - xdd / w**2 == pytest.approx(xf + alpha * (x - xf), abs=1e-9)
+                checked += 1
+        t_a = _time_at_x(rolled, st.t_start, st.t_end, xf)
+        apex = rolled.com(t_a)[1][0]
+        landing = [f for f in feet if abs(f.t0 - st.t_end) < 1e-9]
+        assert GRID.cell(c.q).contains(apex, landing[0].position[0] - xf)
+    assert checked > 100
+
+    def peak(p, t0: float, t1: float) -> float:
+        return max(abs(p.com(t)[2][0]) for t in np.linspace(t0, t1, 2000))
+
+    # the walking steps of each plan (after the launch, before the final stop)
+    walk = [(p.steps[1].t_start, p.steps[-2].t_end) for p in (base, rolled)]
+    assert peak(rolled, *walk[1]) < 0.85 * peak(base, *walk[0])
+    with pytest.raises(ValueError, match="cop_roll"):
+        PlannerParams(cop_roll=1.0)
 
 
 def test_pipm_com_moves_on_a_line_between_blends(plan) -> None:

@@ -80,6 +80,7 @@ from wbl_mujoco.control.walk_tuning import (
     ARM_POSTURE_WEIGHTS,
     BLEND_S,
     HEEL_OFF_DROP,
+    PUSH_HAND_TAIL,
     PUSH_HAND_WEIGHT,
     PUSH_TORSO_LEAD,
     PUSH_TORSO_TAIL,
@@ -91,8 +92,8 @@ from wbl_mujoco.control.walk_tuning import (
     SWING_HAND,
     SWING_MAX_S,
     SWING_TIMES,
-    WALK_COM_HEIGHT,
     WALK_GAINS,
+    WALK_PARAMS,
     YAW_IK_COST,
     YAW_JOINTS,
     YAW_POSTURE_WEIGHT,
@@ -196,8 +197,8 @@ class ScenarioDriver:
         scene: the compiled scenario world (robot under ``robot/``).
         commands: one :class:`StepCommand` per step.
         grid: the keyframe grid (cells of the relation monitor).
-        params: planner parameters (default :class:`PlannerParams` with the CoM height
-            :data:`WALK_COM_HEIGHT`).
+        params: planner parameters (default :data:`WALK_PARAMS`: the CoM height
+            :data:`WALK_COM_HEIGHT`, the rolling CoP :data:`WALK_COP_ROLL`).
         gains: controller gains (default :data:`WALK_GAINS`).
         clock: the plan clock factory (default :class:`RealTimeClock`; :class:`TimeShiftClock`
             is the phase-progress alternative); a fresh clock per run.
@@ -245,7 +246,7 @@ class ScenarioDriver:
         self.scene = scene
         self.commands = tuple(commands)
         self.grid = grid or KeyframeGrid(3)
-        self.params = params or PlannerParams(com_height=WALK_COM_HEIGHT)
+        self.params = params or WALK_PARAMS
         self.plan_treads = tuple(plan_treads or scene.scenario.treads)
         self.waits = dict(waits or {})
         self.grasp_enabled = grasp_enabled
@@ -711,7 +712,7 @@ class ScenarioDriver:
             return support, refs
         self._push_weights = True  # the weights below follow the pushes from here on
         flags, normals, hands = list(support.hands), list(support.hand_normals), list(refs.hands)
-        near = [pg.near(i, tau) for i in range(2)]
+        near = [pg.near(i, tau, after=PUSH_HAND_TAIL) for i in range(2)]
         firm = any(pg.near(i, tau, PUSH_TORSO_LEAD, PUSH_TORSO_TAIL) for i in range(2))
         ctl.torso_task.set_weight(PUSH_TORSO_WEIGHT if firm else ctl.gains.torso_weight)
         self._set_arm_weights((not near[0], not near[1]))

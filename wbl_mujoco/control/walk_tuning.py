@@ -10,6 +10,7 @@ import math
 
 from wbl_mujoco.control.gains import ControllerGains
 from wbl_mujoco.control.pm_swing import SwingTimes
+from wbl_mujoco.phase_space.params import PlannerParams
 
 HEEL_OFF_DROP = 0.02
 """[m] A step whose landing lies this much below its foothold lets the stance foot lift its
@@ -44,8 +45,37 @@ tip in steps 1-3 or leave step-1 apex at 0.73-0.77 m/s; with -1.2 the pelvis pit
 (100-300 ms per step on flat_walk, up to 470 ms on the 0.7 m descending steps); 0.75 walks
 stairs_moderate but tips flat_walk in step 2, 0.77 lets an arm touch the rail in the stop."""
 
+WALK_COP_ROLL = 0.2
+"""The walking plans' rolling CoP (:attr:`PlannerParams.cop_roll`): the sagittal pendulum's
+CoP moves along the stance sole with the CoM, x_f + 0.2 (x - x_f), instead of staying on the
+foothold. At a switch 0.3-0.35 m from each foothold that is 6-7 cm onto the toe of the
+trailing foot and onto the heel of the landing one, and the switch's accelerations fall by a
+fifth (a 0.7 m step: 3.8 instead of 4.7 m/s^2 before and after the switch). The braking after
+a fast landing and the push of a CoM that lags in late stance are the corrections the
+walks need most; both get the CoP's far side of the sole (0.15-0.18 m instead of 0.11 m).
+
+Measured with :data:`PUSH_HAND_TAIL` and the pelvis weight 6 of :data:`WALK_GAINS` (``wbl
+run`` of every shipped scenario and gate, ``paper_fig6`` from 5 starts, draws 0-15 of
+``random_50.toml``): the gates, ``flat_walk``, ``stairs_moderate``, ``human_appears`` and
+``stair_crack`` pass as before; ``paper_fig6`` walks its 18 steps and first fails at step 16
+at 32.52-32.55 s (3 of 5 starts) or at step 17 at 32.90 s (2 of 5), instead of step 16 at
+32.15 s (5 of 5); draws 0-15 walk 86 steps instead of 74 (draw 3 to step 3, draws 9 and 13
+past the step-1 apex that stopped them, a moderate step down after the first);
+``long_drops`` and ``stairs_huge`` fail as before (step 4 at 4.26 s instead of 4.00 s;
+step 1). With the pelvis weight 3 of before, draws 0-15 walk 89 steps, but
+``tests/test_control_walk.py``'s ``stairs_moderate`` lands step 6 13 mm above its tread at
+the switch (the stance ankle at its limit, the pelvis pitched 40 deg back and the swing sole
+12 mm above its reference; 4 mm with 6); with 10, 84 steps, ``paper_fig6`` step 16 in 5 of 5
+(32.51-32.58 s), but the standalone handle swing's free forearm touches ``rail_left_4`` after
+the landing (``tests/test_control_grasp.py``). With the push hand's window of before (0.4 s
+after the push) 0.1 and 0.2 both tip ``paper_fig6`` over in step 3 (3.21, 3.26 s; see
+:data:`PUSH_HAND_TAIL`); 0.15 fails it at step 10 or 12 from 4 of 5 starts."""
+
+WALK_PARAMS = PlannerParams(com_height=WALK_COM_HEIGHT, cop_roll=WALK_COP_ROLL)
+"""The planner parameters of the robot's walking plans."""
+
 WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_weight=30.0,
-                             torso_weight=10.0, pelvis_weight=3.0, pelvis_kp=10.0,
+                             torso_weight=10.0, pelvis_weight=6.0, pelvis_kp=10.0,
                              pelvis_kd=10.0, joint_limit_horizon=0.1, ik_pelvis_cost=5.0,
                              ik_obstacle_margin=0.05, qp_relax_fallback=False,
                              momentum_weight=(0.05, 0.05, 1.0),
@@ -55,7 +85,8 @@ WALK_GAINS = ControllerGains(com_weight=1000.0, com_kp=150.0, com_kd=70.0, foot_
 CoM for the fast swing foot: the CoM rises up to 9 cm over the stance foot, lags the plan by
 up to 9 cm, and the apex velocity is 0.9 m/s for a planned 0.6 (cell [0.5, 0.7]). Torso 10
 keeps the torso upright (with torso 2 it is the balance reserve and tips in the stop). The soft
-pelvis task (weight 3, kp 10, kd 10, level with the torso's heading) restrains the pelvis
+pelvis task (weight 6, kp 10, kd 10, level with the torso's heading; 3 until the rolling CoP
+of :data:`WALK_COP_ROLL`, measured there) restrains the pelvis
 pitch that the dominant CoM task otherwise uses freely; a level pelvis with kp 100 (weight 5
 or 20) falls in steps 0-1. The joint-limit horizon 0.1 s (instead of 0.05) softens the
 joint-limit braking (with 0.05 or 0.07 s ProxSuite declared some QPs at the ankle limit primal
@@ -160,6 +191,18 @@ PUSH_HAND_WEIGHT = 300.0
 touch, its departure; :class:`~wbl_mujoco.control.hand_push.HandPushGate`), instead of the
 free hand's ``gains.hand_weight``: with the free hand's weight the dominant CoM task swings the
 arm as a balance mass and the hand ends 0.3 m from the rail point (measured on stairs_huge)."""
+
+PUSH_HAND_TAIL = 0.3
+"""How long [s] after a planned push its hand keeps :data:`PUSH_HAND_WEIGHT` (and its arm the
+walking posture weight, the hand exempt from the reference IK): through the departure's
+sideways clearance off the rail (:mod:`~wbl_mujoco.control.hand_push`, its first 40 % of
+``approach_s`` = 0.4 s), not its forward swing back to the free hand's offset, which the free
+hand's weights track. Measured on ``paper_fig6`` with :data:`WALK_COP_ROLL`: held for the whole
+0.4 s, the hand of the first huge rise's push swung forward at 3 m/s in step 3, the torso
+pitched 21 deg and rolled 13 deg and tipped over at 3.26 s (without the rolling CoP it pitched
+21 deg and recovered); with 0.3 s the run walks its 18 steps as before; with 0 the hand
+came down on the rail again (step 3, 0.053 s of unplanned contact). Without the rolling CoP,
+0.3 s fails the huge_drop gate (an arm on the rail in step 5)."""
 
 PUSH_TORSO_WEIGHT = 100.0
 """QP weight of the torso orientation task from :data:`PUSH_TORSO_LEAD` before a planned push

@@ -328,7 +328,9 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
     plan = Plan(steps=steps, segments=sag.segments, x_pieces=sag.pieces, y_pieces=yp,
                 z_pieces=zp, path=path, feet=feet, hands=hands, contacts=contacts,
                 t_end=sag.t_end,
-                extras={"omega": list(omega), "turn_offset": c, "lateral_switches": lat_sw,
+                extras={"omega": list(omega),
+                        "omega_sagittal": [w * math.sqrt(1.0 - p.cop_roll) for w in omega],
+                        "turn_offset": c, "lateral_switches": lat_sw,
                         "vertical": vert})
     plan.extras["mmcm_forces"] = forces
     return plan

@@ -17,6 +17,14 @@ class PlannerParams:
             the CoM height path this much higher: the stance knee, 1.6-1.9 rad bent at the
             walking height, holds the slow drop (q0_2) within its 300 N m only so (measured:
             without it the QP turned infeasible there, the relaxed solution asking -488 N m).
+        cop_roll: alpha in [0, 1): the sagittal pendulum's CoP rolls along the stance sole with
+            the CoM, x_cop = x_f + alpha (x - x_f), instead of staying on the foothold x_f (the
+            paper's PIPM pivot, alpha = 0). The step's law is then the PIPM's with
+            omega_s^2 = (1 - alpha) omega^2 (omega from the CoM height over the foot, which
+            the lateral plan keeps): the CoP sits on the heel side while a landing brakes the
+            CoM and on the toe side where the late stance accelerates it, as a walking
+            person's does, and the largest accelerations of a step (its switches) fall by
+            the factor 1 - alpha.
         hip_width: lateral distance between the feet.
         turn_offset: lateral turn distance c inside the stance foot (None: from the nominal
             keyframe so the feet land at +/- hip_width / 2 on a periodic walk).
@@ -73,6 +81,7 @@ class PlannerParams:
 
     com_height: float = 0.88
     drop_com_lift: float = 0.05
+    cop_roll: float = 0.0
     hip_width: float = 0.20
     turn_offset: float | None = None
     double_support_s: float = 0.05
@@ -121,5 +130,7 @@ class PlannerParams:
                              f"{self.riser_clearance}")
         if self.drop_com_lift < 0.0:
             raise ValueError(f"PlannerParams.drop_com_lift must be >= 0, got {self.drop_com_lift}")
+        if not 0.0 <= self.cop_roll < 1.0:
+            raise ValueError(f"PlannerParams.cop_roll must be in [0, 1), got {self.cop_roll}")
         if self.handle_height <= self.com_height:
             raise ValueError("PlannerParams.handle_height must exceed com_height")

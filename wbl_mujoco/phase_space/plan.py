@@ -14,8 +14,10 @@ Conventions (world frame: x forward, y left, z up [m]; plan time t [s]):
 - Feet and hands are indexed 0 = left, 1 = right; contact flags are
   (left foot, right foot, left hand, right hand). Foot targets are sole centres (soles flat,
   yaw 0); hand targets are grasp-site positions.
-- ``extras``: "omega" (per step [rad/s]), "turn_offset" c [m], "lateral_switches" (k,
-  t_switch [s], next lateral foothold y [m], planned lateral turn time [s]), "vertical" (MMCM
+- ``extras``: "omega" (per step [rad/s], from the CoM height over the foot; the lateral
+  plan's), "omega_sagittal" (the sagittal law's, omega sqrt(1 - cop_roll)), "turn_offset"
+  c [m], "lateral_switches" (k, t_switch [s], next lateral foothold y [m], planned lateral
+  turn time [s]), "vertical" (MMCM
   step: (z0 [m], zdot0 [m/s], a_z [m/s^2])), "mmcm_forces" (MMCM step: [(t, hand,
   ContactForces)]).
 """

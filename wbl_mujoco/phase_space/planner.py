@@ -191,9 +191,10 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer, end_in_stop)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
+    roll = math.sqrt(1.0 - p.cop_roll)  # the sagittal law's rate over the pendulum's
     omega = [w0] * K
     for _ in range(20):
-        sag = build_sagittal(lay, p, omega, w0)
+        sag = build_sagittal(lay, p, [w * roll for w in omega], w0)
         path, zp, vert = _height(sag, lay, Zt, p)
         new = list(omega)
         for k in range(K):
@@ -202,7 +203,7 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
             z_apex = path.eval(lay.X[k])[0] - Zt[k]
             if lay.modes[k] is Mode.MMCM:
                 x_in, xd_in = sag.mmcm[k][0], sag.mmcm[k][1]
-                tau = hyperbolic_time_to(x_in, xd_in, lay.X[k], omega[k], lay.X[k])
+                tau = hyperbolic_time_to(x_in, xd_in, lay.X[k], omega[k] * roll, lay.X[k])
                 z0, zd0, a_z = vert[k]
                 z_apex = z0 + zd0 * tau + 0.5 * a_z * tau * tau - Zt[k]
                 new[k] = math.sqrt((p.g + a_z) / z_apex)
@@ -214,6 +215,6 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
             break
     else:
         raise PlanError("CoM surface and omegas did not converge")
-    sag = build_sagittal(lay, p, omega, w0)
+    sag = build_sagittal(lay, p, [w * roll for w in omega], w0)
     path, zp, vert = _height(sag, lay, Zt, p)
     return build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)

@@ -3,6 +3,7 @@ MMCM contact forces at sample instants."""
 
 from __future__ import annotations
 
+import numpy as np
 from scipy.optimize import brentq
 
 from wbl_mujoco.phase_space.mmcm import MMCM
@@ -49,12 +50,15 @@ def mmcm_forces(plan: Plan, st, foot, hand, a_z: float, p, t_release: float | No
     up to ``t_release`` [s] when the hand leaves before the switch); PlanError if outside the
     cones."""
     m = MMCM()
-    m.set_contacts(foot, hand, p.mass, p.mu)
     m.set_vertical_acceleration(a_z)
     rows = []
+    foot = np.asarray(foot, dtype=float)
     for i in range(5):
         t_end = st.t_out if t_release is None else t_release
         t = st.t_curve + (t_end - st.t_curve) * (1e-3 + 0.998 * i / 4.0)
         com, _, acc = plan.com(t)
+        cop = foot.copy()  # the foot's force acts at the rolled CoP (PlannerParams.cop_roll)
+        cop[0] += p.cop_roll * (com[0] - foot[0])
+        m.set_contacts(cop, hand, p.mass, p.mu)
         rows.append((t, m.contact_forces(com, acc[0], acc[1])))
     return rows

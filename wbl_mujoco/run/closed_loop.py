@@ -27,11 +27,11 @@ import mujoco
 from wbl_mujoco.control.drive_result import DriveResult
 from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.control.grasp import grasp_model
-from wbl_mujoco.control.walk_tuning import WALK_COM_HEIGHT
+from wbl_mujoco.control.walk_tuning import WALK_PARAMS
 from wbl_mujoco.exceptions import AssumptionViolated, WblError
 from wbl_mujoco.monitor.base import Kind, Violation
 from wbl_mujoco.monitor.spec_monitor import SpecMonitor
-from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams
+from wbl_mujoco.phase_space import KeyframeGrid
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.record.mcap_log import McapLog
 from wbl_mujoco.record.video import VideoRecorder, tracking_camera
@@ -341,7 +341,7 @@ def run_scenario(
         raise WblError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
     grid = grid or KeyframeGrid(3)
     spec = spec or wbl_spec(grid.n, "env")
-    params = PlannerParams(com_height=WALK_COM_HEIGHT)
+    params = WALK_PARAMS
     scene = build_scene(scenario)
     if scene.handles:  # the grasp's contact exclusions, once, for every reader of the model
         scene = grasp_model(scene)
