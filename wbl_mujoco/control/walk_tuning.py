@@ -52,7 +52,7 @@ foothold. At a switch 0.3-0.35 m from each foothold that is 6-7 cm onto the toe 
 trailing foot and onto the heel of the landing one, and the switch's accelerations fall by a
 fifth (a 0.7 m step: 3.8 instead of 4.7 m/s^2 before and after the switch). The braking after
 a fast landing and the push of a CoM that lags in late stance are the corrections the
-walks need most; both get the CoP's far side of the sole (0.15-0.18 m instead of 0.11 m).
+walks need most; both get the CoP's far side of the sole (0.17-0.18 m instead of 0.11 m).
 
 Measured with :data:`PUSH_HAND_TAIL` and the pelvis weight 6 of :data:`WALK_GAINS` (``wbl
 run`` of every shipped scenario and gate, ``paper_fig6`` from 5 starts, draws 0-15 of
