@@ -329,7 +329,7 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
                 z_pieces=zp, path=path, feet=feet, hands=hands, contacts=contacts,
                 t_end=sag.t_end,
                 extras={"omega": list(omega),
-                        "omega_sagittal": [w * math.sqrt(1.0 - p.cop_roll) for w in omega],
+                        "omega_sagittal": [w * p.sagittal_rate for w in omega],
                         "turn_offset": c, "lateral_switches": lat_sw,
                         "vertical": vert})
     plan.extras["mmcm_forces"] = forces

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from wbl_mujoco.phase_space import geometry as geo
@@ -134,3 +135,8 @@ class PlannerParams:
             raise ValueError(f"PlannerParams.cop_roll must be in [0, 1), got {self.cop_roll}")
         if self.handle_height <= self.com_height:
             raise ValueError("PlannerParams.handle_height must exceed com_height")
+
+    @property
+    def sagittal_rate(self) -> float:
+        """omega_s / omega = sqrt(1 - cop_roll): the sagittal law's rate over the pendulum's."""
+        return math.sqrt(1.0 - self.cop_roll)

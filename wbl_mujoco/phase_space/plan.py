@@ -17,9 +17,8 @@ Conventions (world frame: x forward, y left, z up [m]; plan time t [s]):
 - ``extras``: "omega" (per step [rad/s], from the CoM height over the foot; the lateral
   plan's), "omega_sagittal" (the sagittal law's, omega sqrt(1 - cop_roll)), "turn_offset"
   c [m], "lateral_switches" (k, t_switch [s], next lateral foothold y [m], planned lateral
-  turn time [s]), "vertical" (MMCM
-  step: (z0 [m], zdot0 [m/s], a_z [m/s^2])), "mmcm_forces" (MMCM step: [(t, hand,
-  ContactForces)]).
+  turn time [s]), "vertical" (MMCM step: (z0 [m], zdot0 [m/s], a_z [m/s^2])), "mmcm_forces"
+  (MMCM step: [(t, hand, ContactForces)]).
 """
 
 from __future__ import annotations

@@ -191,10 +191,14 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer, end_in_stop)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
-    roll = math.sqrt(1.0 - p.cop_roll)  # the sagittal law's rate over the pendulum's
+    roll = p.sagittal_rate
+
+    def sagittal(omega: list[float]):
+        return build_sagittal(lay, p, [w * roll for w in omega], w0)
+
     omega = [w0] * K
     for _ in range(20):
-        sag = build_sagittal(lay, p, [w * roll for w in omega], w0)
+        sag = sagittal(omega)
         path, zp, vert = _height(sag, lay, Zt, p)
         new = list(omega)
         for k in range(K):
@@ -215,6 +219,6 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
             break
     else:
         raise PlanError("CoM surface and omegas did not converge")
-    sag = build_sagittal(lay, p, [w * roll for w in omega], w0)
+    sag = sagittal(omega)
     path, zp, vert = _height(sag, lay, Zt, p)
     return build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
