@@ -610,7 +610,14 @@ class ScenarioDriver:
     def _replan(self, replan: Replan, tau: float) -> None:
         """Replace the plan by one for ``replan``'s commands; the references blend from the
         old plan into the new one over :data:`BLEND_S` from plan time τ. While the robot
-        hangs, only the commands change (the next walk is planned at the landing)."""
+        hangs, only the commands change (the next walk is planned at the landing).
+
+        The new plan keeps the footholds already planted and the landing of the step under
+        way; failing that (a new stop with no room on the tread), the planted ones only;
+        failing that, none. A landing moved under a foot in the air lands short of it: on
+        ``random_50`` draw 1 a stop for a human replanned step 0's landing 4 cm back at 0.7 s
+        (the step's length then 1 cm inside its cell) and the foot landed 3.3 cm short of that
+        (measured length 0.427 m, cell [0.45, 0.55])."""
         if not isinstance(self.clock, RealTimeClock):
             raise TypeError("replanning needs the real-time plan clock")
         self.commands = tuple(replan.commands)
@@ -618,13 +625,21 @@ class ScenarioDriver:
         if self.swing is not None:
             return
         old = self.plan
-        # the footholds already planted (steps up to the current one) stay where they are
+        # the footholds already planted (steps up to the current one) stay where they are,
+        # and so, where the new moves allow it, does the landing of the step under way
         k_now = old.sample(tau).k
-        pinned = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
-                                                                       len(old.steps)))}
-        try:
-            self.walk, self.plan = self._plan_walk(self.k0, pinned)
-        except PlanError:  # the new moves need the planted footholds elsewhere: let them move
+        planted = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
+                                                                        len(old.steps)))}
+        aiming = dict(planted)
+        if k_now < len(old.steps):
+            aiming[k_now + 1] = float(old.steps[k_now].landing[0])
+        for pinned in (aiming, planted):
+            try:
+                self.walk, self.plan = self._plan_walk(self.k0, pinned)
+                break
+            except PlanError:
+                continue
+        else:  # the new moves need the planted footholds elsewhere: let them move
             self.walk, self.plan = self._plan_walk(self.k0)
         self._plan_changed()
         self._blend = (old, tau)
