@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from wbl_mujoco.control.drive_result import Replan
@@ -63,6 +62,4 @@ def test_a_replan_keeps_the_landing_of_the_step_under_way(draw_1) -> None:
     assert new.steps[1].foothold[0] == pytest.approx(step.landing[0], abs=1e-9)
     # the stop fits on tread 1 behind that landing: its closing foot stays on the tread
     tread = scenario.treads[1]
-    closing = float(new.steps[1].landing[0])
-    assert tread.x_start < closing < tread.x_start + tread.length
-    assert np.isclose(new.steps[0].landing[0], step.landing[0])
+    assert tread.x_start < new.steps[1].landing[0] < tread.x_end

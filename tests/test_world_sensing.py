@@ -15,7 +15,14 @@ from wbl_mujoco.spec.vocabulary import EnvAction
 from wbl_mujoco.world.human import HumanScript
 from wbl_mujoco.world.parse import load_scenario, parse_scenario
 from wbl_mujoco.world.scene import Scene, build_scene
-from wbl_mujoco.world.sensing import TerrainSensor, sense
+from wbl_mujoco.world.sensing import (
+    GAP_DROP,
+    RAY_START,
+    SCAN_DX,
+    SCAN_RANGE,
+    TerrainSensor,
+    sense,
+)
 from wbl_mujoco.world.steps import IntendedStep, intended_steps
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -152,3 +159,26 @@ def test_robot_body_over_the_next_tread_is_seen_through() -> None:
     assert got.e is EnvAction.MU
     assert got.landing_x_start == pytest.approx(nxt.x_start, abs=1e-3)
     assert got.stance_x_end == pytest.approx(here.x_end, abs=1e-3)
+
+
+def test_a_ray_through_the_seam_of_two_treads_is_not_a_gap() -> None:
+    """``random_50.toml`` draw 5: sensed from tread 13's centre, the sample at the shared face
+    of treads 13 and 14 (same height) passes between the boxes to the floor; that is no crack
+    (MIN_GAP). The real crack (tread 12) is still one."""
+    sc = load_scenario(ROOT / "scenarios/random_50.toml", seed=5)
+    scene = build_scene(sc)
+    sensor = TerrainSensor(scene.model)
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    t13 = sc.treads[13]
+    xs = t13.x_center + np.arange(0.0, SCAN_RANGE + 1e-9, SCAN_DX)  # the sensor's samples
+    at_seam = float(xs[np.argmin(np.abs(xs - t13.x_end))])
+    seam = sensor._terrain(data, at_seam, t13.height + RAY_START)
+    assert seam is not None and seam[0] < t13.height - GAP_DROP  # the ray did fall through
+    got = sensor.sense(data, t13.x_center, t13.height)
+    assert got.e is EnvAction.MU and got.gap is None
+    assert got.landing_x_start == pytest.approx(sc.treads[14].x_start, abs=1e-3)
+    t11 = sc.treads[11]
+    crack = sensor.sense(data, t11.x_center, t11.height)
+    assert crack.e is EnvAction.SC
+    assert crack.gap == pytest.approx((sc.treads[12].x_start, sc.treads[12].x_end), abs=1e-3)

@@ -11,8 +11,9 @@ through (a hit on them is skipped and the ray cast on).
    samples on one geom at one height are surfaces; a *tread* is a surface at least
    :data:`MIN_TREAD` long no lower than z_s - :data:`GAP_DROP` (narrower pieces are debris).
 3. Next step: the first tread after the stance tread is the landing tread, unless samples in
-   between lie below z_s - GAP_DROP: that is a gap (a crack) and the tread after it is the
-   landing tread of the swing. Edges are refined by bisection to :data:`EDGE_TOL`.
+   between lie below z_s - GAP_DROP over at least :data:`MIN_GAP`: that is a gap (a crack) and
+   the tread after it is the landing tread of the swing. Edges are refined by bisection to
+   :data:`EDGE_TOL`.
 4. Human: a grid of vertical rays over the landing tread (|y| <= :data:`HUMAN_Y`) from
    :data:`HUMAN_RAY_START` above it; a first hit on a human geom (body tree of a ``human_*``
    mocap body) means humanAppear.
@@ -38,6 +39,12 @@ SCAN_RANGE = 2.6  # [m] ahead of the stance x: stance tread + gap + landing trea
 RAY_START = 1.0  # [m] above the stance height (below every ceiling handle)
 MIN_TREAD = 0.2  # [m]
 GAP_DROP = 0.3  # [m], surfaces lower than this below the stance are the pit of a gap
+MIN_GAP = 0.05
+"""[m] The narrowest gap: a ray that falls exactly on the shared face of two abutting treads
+passes between their boxes to the floor (measured on ``random_50.toml`` draw 5: from tread
+13's centre the sample at x = 8.2 m hit the floor 1.4 m down, and the look-ahead sensed a
+swing onto tread 14; with the real crack before it that broke assumption S0 and ended the
+run). Cracks are whole treads (0.5-0.7 m)."""
 EDGE_TOL = 1e-4  # [m]
 SAME_Z = 1e-3  # [m]
 FLAT_TOL = 1e-3  # [m], a rise in (-FLAT_TOL, 0) is flat (numerical noise)
@@ -160,7 +167,7 @@ class TerrainSensor:
             if is_tread(r):
                 landing = r
                 break
-            if r[2] < floor:
+            if r[2] < floor and (r[1] - r[0] + 1) * SCAN_DX >= MIN_GAP:
                 gap_lo = True
         if landing is None:
             return None
