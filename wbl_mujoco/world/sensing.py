@@ -158,8 +158,11 @@ class TerrainSensor:
                 runs.append((i, i, key[0], key[1]))
         stance_z = first[0]
 
+        def width(r: tuple[int, int, float, int]) -> float:
+            return (r[1] - r[0] + 1) * SCAN_DX
+
         def is_tread(r: tuple[int, int, float, int]) -> bool:
-            return r[2] >= floor and (r[1] - r[0] + 1) * SCAN_DX >= MIN_TREAD
+            return r[2] >= floor and width(r) >= MIN_TREAD
 
         gap_lo = False
         landing = None
@@ -167,7 +170,7 @@ class TerrainSensor:
             if is_tread(r):
                 landing = r
                 break
-            if r[2] < floor and (r[1] - r[0] + 1) * SCAN_DX >= MIN_GAP:
+            if r[2] < floor and width(r) >= MIN_GAP:
                 gap_lo = True
         if landing is None:
             return None
