@@ -141,6 +141,28 @@ def test_departure_leaves_sideways_first_and_comes_down_over_lower_s() -> None:
         HandPushGate([push], box, approach_s=0.4, lower_s=0.3)
 
 
+def test_departure_never_holds_the_hand_below_a_rising_plan_reference() -> None:
+    """A hand that hops from one push to the next (the plan's hand rises over the rails,
+    ``phase_space.hands.HAND_CLEARANCE``) follows the plan's height as soon as that is above
+    the departure's: holding it at the rail top drove it into the next rail's post on
+    stairs_huge (step 1, up to 500 N)."""
+    box = HandBox((0.0, 0.0, 0.005), (0.04, 0.02, 0.06))
+    push = PushContact(1, 1.0, 2.0, (0.0, -0.4, 0.9))
+    nxt = PushContact(1, 2.7, 3.5, (0.9, -0.4, 0.9))
+    gate = HandPushGate([push, nxt], box, approach_s=0.4, depart_lift=0.1, lower_s=1.0)
+    com, vel = np.array([0.0, 0.0, 0.73]), np.zeros(3)
+    hop = FrameReference(np.array([0.2, -0.4, 1.13]), velocity=np.r_[1.0, 0.0, 0.5, 0, 0, 0],
+                         acceleration=np.r_[0.0, 0.0, -2.0, 0, 0, 0])
+    shaped = gate.shape(1, 2.2, hop, np.eye(3), com, vel)
+    assert shaped.position[2] == pytest.approx(1.13)
+    assert shaped.velocity[2] == pytest.approx(0.5)
+    assert shaped.acceleration[2] == pytest.approx(-2.0)
+    # x still leaves on the departure's windows (not the plan's yet)
+    assert shaped.position[0] < 0.2
+    low = FrameReference(np.array([0.2, -0.25, 0.58]))  # a plan hand going back down
+    assert gate.shape(1, 2.2, low, np.eye(3), com, vel).position[2] > 0.9
+
+
 def test_shaped_hand_reference_carries_its_own_velocity_and_acceleration() -> None:
     """The approach and the departure give the hand task the time derivatives of the shaped
     position (the PD alone lagged 1.8 cm sideways at paper_fig7's huge drop, and the hand met
@@ -242,19 +264,13 @@ def _run(driver: ScenarioDriver, duration: float | None) -> tuple[DriveResult, l
 
 
 @pytest.mark.sim
-@pytest.mark.xfail(strict=False, reason=(
-    "passed on its own branch (numbers in the docstring); with the moderate-stairs walking "
-    "gains (swing-foot weight 30 instead of 100, CoM kp 150/kd 70, pelvis IK task) the swing "
-    "foot is late: at the step's end (1.064 s) the sole is at (0.591, 0.113, 0.249), 0.10 m "
-    "above tread 1 (planned 0.6, 0.15); apex 0.565 m/s and length 0.591 m in their cell, "
-    "contact mismatch 0.024 s, no QP failure, no fall within 1.1 s (session 11: the first "
-    "step's push point; before it landed at x = 0.413, z = 0.263 with ~90 QP fallbacks)"))
 def test_huge_rise_step_pushes_on_the_rail() -> None:
     """Step 0 (hu, lh_ah): the hind (right) hand lands on the rail top and pushes while the
-    left foot climbs 0.15 m onto tread 1. Measured: the hand joins the support on its touch at
-    0.79 s (planned contact 0.697 s) and pushes until the plan's release at 1.063 s; contact
-    mismatch 0.002 s, apex 0.555 m/s, length 0.557 m, landing (0.557, 0.105, 0.161); no QP
-    failure; no link but a hand or foot on a rail; torso tilt under 8 deg."""
+    left foot climbs 0.15 m onto tread 1. Measured (session 15: the launch ends
+    ``launch_lead`` short of the apex, the push about the middle of the CoM's travel): apex
+    0.607 m/s, length 0.609 m, landing (0.609, 0.094, 0.155); no QP failure in the step; no
+    link but a hand or foot on a rail. Before (the push at the foothold, the swing 0.316 s)
+    the sole landed 0.10 m above tread 1 at the step's end and the robot fell in step 1."""
     driver = make_driver()
     result, joined = _run(driver, 1.1)
     assert not result.fell
@@ -270,11 +286,12 @@ def test_huge_rise_step_pushes_on_the_rail() -> None:
 
 @pytest.mark.sim
 @pytest.mark.xfail(strict=False, reason=(
-    "measured: steps 0 and 2 (hu, right hand on the rail) push with contact mismatch 0.002 / "
-    "0.000 s and land on treads 1 and 3; step 1 (mu) overshoots (apex 0.962 m/s for 0.6, "
-    "contact mismatch 0.135 s) and the free left forearm touches rail_left_1 at 1.389 s; the "
-    "robot falls in step 3 at 3.36 s (torso tilt 30 deg); QP failures 0; CoM RMS 4.2 cm; the hd "
-    "steps (5, 7) are not reached"))
+    "measured (session 15): steps 0-6 land on their treads with apex and length in their "
+    "cells (the hu pushes of steps 0 and 2, the hd brace of step 5 included); after step 5's "
+    "brace the torso rolls to 15 deg over step 6 while the lateral CoM stays 8 cm right of "
+    "its plan, step 7 (hd, q2_1) measures apex 0.927 m/s and length 0.748 m and the right "
+    "upper arm meets rail_right_7 at 6.657 s; the robot falls in step 8; 38 QP fallbacks, all "
+    "from step 7 on; CoM RMS 6.1 cm"))
 def test_stairs_huge_walks_with_arm_contacts() -> None:
     driver = make_driver()
     result, _ = _run(driver, None)

@@ -20,6 +20,7 @@ from wbl_mujoco.phase_space import (
     limbs,
     plan_steps,
 )
+from wbl_mujoco.phase_space.hands import HAND_CLEARANCE
 from wbl_mujoco.phase_space.mode import HYP, eval_piece
 from wbl_mujoco.phase_space.walks import plan_walks
 from wbl_mujoco.spec.vocabulary import Keyframe, Mode, SysAction
@@ -467,23 +468,71 @@ def test_a_first_step_into_a_stop_swings_long_enough() -> None:
     assert out["uncapped"][0] == pytest.approx(need, abs=1e-3)
 
 
-def test_a_first_huge_rise_pushes_about_the_middle_of_its_com_travel() -> None:
-    """A plan's first step starts at the launch's apex over its foothold: its hind hand pushes
-    relative to the middle of the CoM's travel over the step; a huge rise inside a walk pushes
-    relative to its stance foothold (``limbs.PUSH_OFFSETS``)."""
+def _huge_rises_first():
     treads = make_treads([(0.0, 0.6, False, None), (0.15, 0.6, False, None),
                           (0.0, 0.6, False, None), (0.15, 0.6, False, None),
                           (0.0, 0.6, False, None), (0.0, 0.6, False, None)])
     commands = [cmd(0, E.HU, Keyframe(1, 1), 0, 1), cmd(1, E.MU, Keyframe(1, 1), 1, 2),
                 cmd(2, E.HU, Keyframe(1, 1), 2, 3), cmd(3, E.MU, Keyframe(1, 1), 3, 4),
                 cmd(4, E.MU, Keyframe(1, 1), 4, 5)]
+    return treads, commands
+
+
+@pytest.mark.parametrize("first", ["hu", "mu"])
+def test_the_launch_ends_launch_lead_short_of_the_first_apex(first: str) -> None:
+    """The launch from rest ends on step 0's pendulum curve ``launch_lead`` behind its
+    foothold; the rear foot lifts ``double_support_s`` after that, the CoM still passes over the
+    foothold at the keyframe's apex velocity, and the first swing lasts longer than with the
+    launch ending at the apex (lead 0)."""
+    if first == "hu":
+        treads, commands = _huge_rises_first()
+    else:
+        treads, commands = flat(4)
+    swings = {}
+    for lead in (0.0, PlannerParams().launch_lead):
+        par = PlannerParams(launch_lead=lead)
+        p = plan_steps(commands, treads, GRID, par)
+        st = p.steps[0]
+        launch = next(s for s in p.segments if s.k == 0 and s.label == "launch")
+        assert p.com(launch.t1)[0][0] == pytest.approx(st.foothold[0] - lead, abs=1e-9)
+        sw = p.foot_swing(1 - st.stance, st.t_end - 1e-6)
+        assert sw is not None
+        assert sw.t0 == pytest.approx(launch.t1 + par.double_support_s, abs=1e-9)
+        t_apex = _time_at_x(p, launch.t1 - 1e-9, st.t_end, st.foothold[0]) if lead else launch.t1
+        assert p.com(t_apex)[1][0] == pytest.approx(GRID.value(st.command.q)[0], abs=1e-6)
+        # the launch accelerates at a constant rate from rest (SLM law) up to that point
+        accs = [p.com(t)[2][0] for t in np.linspace(launch.t0 + 1e-6, launch.t1 - 1e-6, 20)]
+        assert max(accs) == pytest.approx(min(accs), abs=1e-9) and min(accs) > 0.0
+        swings[lead] = sw.t1 - sw.t0
+    assert swings[PlannerParams().launch_lead] > swings[0.0] + 0.03
+    with pytest.raises(ValueError, match="launch_lead"):
+        PlannerParams(launch_lead=-0.01)
+
+
+def test_a_first_huge_rise_pushes_about_the_middle_of_its_com_travel() -> None:
+    """A plan's first step starts where the launch ends, at most ``launch_lead`` behind its
+    foothold: its hind hand pushes relative to the middle of the CoM's travel over the step
+    (``limbs.FIRST_PUSH_OFFSETS``); a huge rise inside a walk pushes relative to its stance
+    foothold (``limbs.PUSH_OFFSETS``)."""
+    treads, commands = _huge_rises_first()
     p = plan_steps(commands, treads, GRID)
     hands = sorted((c for c in p.contact_schedule if c.limb.endswith("hand")),
                    key=lambda c: c.t0)
     assert len(hands) == 2
     first, inside = p.steps[0], p.steps[2]
+    launch = next(s for s in p.segments if s.k == 0 and s.label == "launch")
     x_switch = p.com(first.t_end)[0][0]
-    middle = 0.5 * (first.foothold[0] + x_switch)
+    middle = 0.5 * (p.com(launch.t1)[0][0] + x_switch)
     assert middle - first.foothold[0] > 0.1  # the first step's CoM travels ahead of its foot
-    assert hands[0].position[0] == pytest.approx(middle + limbs.PUSH_OFFSETS[0])
+    assert hands[0].position[0] == pytest.approx(middle + limbs.FIRST_PUSH_OFFSETS[0])
     assert hands[1].position[0] == pytest.approx(inside.foothold[0] + limbs.PUSH_OFFSETS[0])
+    # between its two pushes the right hand hops over the rails (tread 1's 0.15 m higher)
+    assert hands[0].limb == hands[1].limb
+    tops = {tr.index: tr.height + PlannerParams().rail_height for tr in treads}
+    zs = []
+    for t in np.linspace(hands[0].t1, hands[1].t0, 400):
+        pos = p.sample(t).hand_pos[1]
+        under = [tr for tr in treads if tr.x_start <= pos[0] <= tr.x_end]
+        assert pos[2] >= tops[under[0].index] - 1e-9, f"below the rail top at t = {t:.3f}"
+        zs.append(pos[2])
+    assert max(zs) == pytest.approx(max(tops[i] for i in (0, 1, 2)) + HAND_CLEARANCE, abs=1e-3)

@@ -267,6 +267,8 @@ class HandPushGate:
                 acc = np.zeros(6)
                 acc[:3] = (ddfree + ddkeep * gap - 2.0 * dkeep * dfree - keep * ddfree
                            + self.depart_lift * ddb * n)
+                if free[2] > pos[2]:  # never below the planner's hand (a hop to the next push)
+                    pos[2], vel[2], acc[2] = free[2], dfree[2], ddfree[2]
                 return FrameReference(pos, ref.rotation, vel, acc)
         return ref
 

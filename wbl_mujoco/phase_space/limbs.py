@@ -76,15 +76,22 @@ and the hand slid off the rail."""
 
 PUSH_OFFSETS = (-0.15, 0.0, 0.15)
 """Push points tried for ``*_ah`` (a huge rise) [m], in this order, relative to the stance
-foothold, or in a plan's first step to the middle of the CoM's travel over it. The push lasts
-the whole step; within a walk the step starts 0.3 m behind the foothold and switches 0.3 m
-past it, but a first step starts at the launch's apex over the foothold, the middle of its
-travel 0.15 m ahead. Pushing 0.15 m behind the foothold there (stairs_huge's first step), the
-arm ended behind the body at its shoulder pitch and roll limits, the shoulder, elbow and
-stance ankle torques saturated, and 55-80 QPs came out primal infeasible (0.86-0.94 s) before
-a forearm touched the rail. About the middle in every step, paper_fig6's pushes move by up to
-5 cm and it fails at step 4 from 3 of 4 perturbed starts (a forearm on a rail post after the
-first swing; 0 of 4 before)."""
+foothold. The push lasts the whole step; within a walk the step starts 0.3 m behind the
+foothold and switches 0.3 m past it. About the middle in every step, paper_fig6's pushes move
+by up to 5 cm and it fails at step 4 from 3 of 4 perturbed starts (a forearm on a rail post
+after the first swing; 0 of 4 before). A plan's first step: :data:`FIRST_PUSH_OFFSETS`."""
+
+
+FIRST_PUSH_OFFSETS = (0.0, -0.15, 0.15)
+"""Push points tried for ``*_ah`` in a plan's first step [m], in this order, relative to the
+middle of the CoM's travel over the foothold: that step starts where the launch ends, at most
+``launch_lead`` behind the foothold, so its travel is only the 0.3 m ahead. Pushing 0.15 m
+behind the foothold (stairs_huge), the arm ended behind the body at its shoulder pitch and
+roll limits and 55-80 QPs came out primal infeasible; 0.15 m behind the middle (the
+foothold) the arm still stood at both limits through the push, the hand stayed at x = 0 while
+the CoM moved 0.25 m on, the CoM missed its forward acceleration by 3-4 m/s^2 and the robot fell
+in step 1 (a forearm on the rail). From the middle (with the hand's hop over the rails,
+:data:`~.hands.HAND_CLEARANCE`) it walks steps 0-6."""
 
 
 def _side(foot: int) -> float:
@@ -294,8 +301,9 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             push = cmd.s is SysAction.LH_AH
             offsets = PUSH_OFFSETS if push else BRACE_OFFSETS
             base = lay.X[k]
-            if push and k == 0:  # a first step starts at the launch's apex
+            if push and k == 0:  # a first step starts where the launch ends
                 base = 0.5 * (sag.mmcm[k][0] + sag.mmcm[k][2])
+                offsets = FIRST_PUSH_OFFSETS
             t_rel = st.t_out
             if cmd.s is SysAction.LH_AF:
                 t_rel = st.t_curve + min(BRACE_HOLD_S, BRACE_RELEASE * (st.t_out - st.t_curve))
@@ -321,7 +329,13 @@ def build_limbs(commands, treads, p, lay, Zt, feet0, sag, path, zp, vert, omega)
             forces[k] = [(t, h, f) for t, f in rows]
             events.append((h, st.t_curve, t_rel, pt, p.reach_s))
             free_at[h] = t_rel
-    hands, hand_contacts = hand_timelines(events, sag.t_end)
+
+    def rail_top(x0: float, x1: float) -> float:
+        lo, hi = min(x0, x1), max(x0, x1)
+        return max((tr.height + p.rail_height for tr in treads
+                    if not tr.crack and tr.x_start <= hi and tr.x_end >= lo), default=-math.inf)
+
+    hands, hand_contacts = hand_timelines(events, sag.t_end, rail_top)
     contacts += hand_contacts
 
     steps = summaries(commands, lay, sag, P)

@@ -64,6 +64,13 @@ class PlannerParams:
         initial_stance_offset: first stance foot ahead of the start tread's centre.
         initial_rear_gap: the other foot this far behind it at t = 0 (kept on the tread).
         launch_fraction: the CoM starts the launch at this fraction of the foot gap.
+        launch_lead: the launch from rest ends this far [m] behind step 0's foothold, on step
+            0's pendulum curve, where the rear foot lifts (0: at the apex over the foothold).
+            A first step's single support is the half of a step's after its apex; on
+            stairs_huge (a huge rise first) it lasted 0.316 s for a 0.77 m, 0.23 m high swing,
+            the sole struck tread 1's nose and the robot fell in step 1. With 0.03 m it lasts
+            0.37 s and the robot walks steps 0-6. The launch's CoP then starts 0.25 m behind
+            step 0's foothold (the rear foot's heel is at 0.28 m).
         end_hold_s: standing still at the end (after the closing swing's settle; it holds
             the lateral shift to the middle of the feet, ``stop_shift_s``, and a rest after).
         blend_halfwidth: half width in x of the parabolic blends of the CoM height path.
@@ -104,6 +111,7 @@ class PlannerParams:
     # 0.37 s that landed 2.3 cm short (stair_crack step 1 apex 0.74 m/s, cell [0.5, 0.7]); from
     # the centre of a 0.6 m tread the rear foot was clamped at 0.17 m behind anyway
     launch_fraction: float = 0.7
+    launch_lead: float = 0.03
     end_hold_s: float = 0.8
     blend_halfwidth: float = 0.04
     reach_s: float = 0.6  # 0.4: the reach for a push in single support tips the robot
@@ -126,6 +134,8 @@ class PlannerParams:
         if self.stop_entry_swing_s < 0.0:
             raise ValueError("PlannerParams.stop_entry_swing_s must be >= 0, got "
                              f"{self.stop_entry_swing_s}")
+        if self.launch_lead < 0.0:
+            raise ValueError(f"PlannerParams.launch_lead must be >= 0, got {self.launch_lead}")
         if self.riser_clearance < 0.0:
             raise ValueError("PlannerParams.riser_clearance must be >= 0, got "
                              f"{self.riser_clearance}")

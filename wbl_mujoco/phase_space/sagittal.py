@@ -1,7 +1,8 @@
 """The sagittal CoM plan: modes composed step by step, switches by Definition 1.
 
 For footholds x_k [m] and keyframe values (v_k [m/s], l_k [m]) the CoM x(t) is built forward
-in time from rest: a launch (SLM law) to the apex of step 0, then per step the mode's phase
+in time from rest: a launch (SLM law) onto step 0's curve (``launch_lead`` short of its apex,
+where the rear foot lifts), then per step the mode's phase
 curve until it meets the next step's entry curve (a PIPM hyperbola at its keyframe apex, or the
 stop branch of an SLM), and a final stop. A plan whose step 0 is an SLM starts in its hold
 instead (at rest at its rest position: a stand of ``initial_hold_s``, the hold, the relaunch
@@ -89,6 +90,16 @@ def _stop_decel(lay: Layout, j: int, rest: float, p, before: LocomotionMode | No
     return a
 
 
+def _launch_target(lay: Layout, p, omega: float) -> tuple[float, float]:
+    """The state (x [m], xdot [m/s]) the launch from rest ends in: on step 0's pendulum curve
+    (apex velocity v_0 over the foothold x_0), ``launch_lead`` d behind the foothold,
+    xdot = sqrt(v_0^2 + omega^2 d^2), d at most half the launch's travel."""
+    v0 = _entry_velocity(lay, 0)
+    d = min(p.launch_lead, 0.5 * (lay.X[0] - lay.x_rest0))
+    d = max(d, 0.0)
+    return lay.X[0] - d, (v0 * v0 + (omega * d) ** 2) ** 0.5
+
+
 def _hyperbola(lay: Layout, j: int, omega: float) -> PIPM:
     m = PIPM(lay.X[j], omega)
     m.set_initial_state(lay.X[j], _entry_velocity(lay, j))
@@ -141,15 +152,15 @@ def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sa
         segments.append(Segment(0, 0.0, p.initial_hold_s, Mode.SLM, "stand"))
         t = p.initial_hold_s
         state = (lay.x_rest0, 0.0)
-    else:  # launch from rest to the apex of step 0
+    else:  # launch from rest onto step 0's curve, launch_lead short of its apex
+        target = _launch_target(lay, p, omega[0])
         launch = SLM()
-        launch.set_parameters(lay.x_rest0, p.stop_decel, p.initial_hold_s,
-                              (lay.X[0], _entry_velocity(lay, 0)))
+        launch.set_parameters(lay.x_rest0, p.stop_decel, p.initial_hold_s, target)
         launch.set_initial_state(lay.x_rest0, 0.0)
         add(0, launch, 0.0, launch.total_s, Mode.SLM, ["stand", "launch"])
         t = launch.total_s
-        state = (lay.X[0], _entry_velocity(lay, 0))
-        knots.append((lay.X[0], True))
+        state = target
+        knots.append((target[0], True))
     t_launch = (p.initial_hold_s, t)
     entered: dict[int, tuple[LocomotionMode, float]] = {}
     for k in range(K):
