@@ -205,6 +205,31 @@ def test_gate_huge_drop(tmp_path) -> None:
 
 
 @pytest.mark.sim
+def test_gate_long_drops(tmp_path) -> None:
+    """Two huge drops, the second a 0.7 m step: each with the fore hand braced on the rail,
+    and the steps after them (where the robot fell until session 15: the upper stance ankle at
+    its limit, ``PlannerParams.drop_com_lift``)."""
+    report = tmp_path / "l.json"
+    assert main(["run", str(SCENARIOS / "long_drops.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    assert sum((s["e"], s["p"]) == ("hd", "MMCM") for s in data["steps"]) == 2
+    assert data["violations"] == [] and data["qp_failures"] == 0
+
+
+@pytest.mark.sim
+def test_gate_paper_fig6(tmp_path) -> None:
+    """The main job's scenario (``make run``): every step of paper_fig6 in its keyframe cell
+    with its contact set, both swings, the stop for the human, no fall, no QP failure."""
+    report = tmp_path / "f6.json"
+    assert main(["run", str(SCENARIOS / "paper_fig6.toml"), "--quiet", "--json",
+                 str(report)]) == 0
+    data = json.loads(report.read_text())
+    assert data["passed"] and data["violations"] == [] and data["qp_failures"] == 0
+    assert [s["p"] for s in data["steps"]].count("PM") == 2 and len(data["steps"]) == 18
+
+
+@pytest.mark.sim
 def test_gate_stairs(tmp_path) -> None:
     report = tmp_path / "s.json"
     assert main(["run", str(SCENARIOS / "stairs_moderate.toml"), "--quiet", "--json",

@@ -1,4 +1,5 @@
-"""The PM swing's pendulum: its energy, its start from a moving CoM, and the lift-off lead."""
+"""The PM swing's pendulum: its energy, its start from a moving CoM, the lift-off lead, and the
+hold's CoM reference after the touchdown."""
 
 from __future__ import annotations
 
@@ -7,7 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from wbl_mujoco.control.pm_swing import Pendulum, lift_lead
+from wbl_mujoco.control.pm_swing import (
+    Pendulum,
+    SwingTimes,
+    hold_reference,
+    hold_span,
+    lift_lead,
+)
 from wbl_mujoco.phase_space.geometry import GRAVITY
 
 PIVOT = np.array([3.0, 0.0, 2.28])
@@ -56,3 +63,31 @@ def test_a_start_moving_away_from_the_handle_still_swings_across() -> None:
     assert pend.theta[-1] > abs(pend.theta0)  # it first rises, then passes the handle
     assert pend.apex_speed == pytest.approx(
         math.sqrt(2.0 * Pendulum.energy(PIVOT, com, np.array([-0.1, 0.0, 0.0]))), abs=2e-3)
+
+
+def test_the_hold_pulls_the_com_over_the_feet_only_with_its_capture_point_behind_the_heel(
+) -> None:
+    """Touchdown states measured on paper_fig7's first swing (0.74 m/s forward, 0.23 m behind
+    the feet: the capture point ahead of the rear heel) and paper_fig6's second (moving back at
+    0.05 m/s, the capture point just behind the heel). The first moves toward the feet at the
+    recover's pace, below its touchdown speed (within the hold alone it peaked at 3.3 m/s) and
+    still moving at the release; the second is pulled there within the hold."""
+    times = SwingTimes()
+    feet7 = np.array([[8.05, 0.1, 0.03], [8.2, -0.1, 0.03]])
+    land, v = np.array([7.895, 0.009, 0.937]), np.array([0.742, -0.067, 0.09])
+    target = np.array([feet7[:, 0].mean(), 0.0, land[2]])
+    span = hold_span(land, v, feet7, times)
+    assert span == pytest.approx(times.hold + times.recover)
+    start = hold_reference(land, v, target, span, 0.0)
+    np.testing.assert_allclose(start.position, land)
+    np.testing.assert_allclose(start.velocity, v)
+    taus = np.linspace(0.0, times.hold, 101)
+    speeds = [np.linalg.norm(hold_reference(land, v, target, span, t).velocity) for t in taus]
+    assert max(speeds) <= np.linalg.norm(v) + 1e-9
+    end = hold_reference(land, v, target, span, times.hold)
+    assert end.velocity[0] > 0.3 and land[0] < end.position[0] < target[0]
+
+    feet6 = np.array([[8.95, 0.1, 0.34], [9.1, -0.1, 0.34]])
+    land6, v6 = np.array([8.848, 0.022, 1.296]), np.array([-0.05, 0.151, 0.003])
+    assert hold_span(land6, v6, feet6, times) == pytest.approx(times.hold)
+    assert hold_span(land6, np.array([0.1, 0.0, 0.0]), feet6, times) > times.hold  # forward

@@ -442,9 +442,10 @@ def test_a_first_step_into_a_stop_swings_long_enough() -> None:
     treads, commands = _first_step_into_a_stop()
     need = PlannerParams().stop_entry_swing_s
     out = {}
-    for key, pars in (("off", PlannerParams(stop_entry_swing_s=0.0)),
-                      ("default", PlannerParams()),
-                      ("uncapped", PlannerParams(stop_decel_max=10.0))):
+    # the launch ends at the apex (no launch_lead): the stop's own rule alone sets the swing
+    for key, pars in (("off", PlannerParams(stop_entry_swing_s=0.0, launch_lead=0.0)),
+                      ("default", PlannerParams(launch_lead=0.0)),
+                      ("uncapped", PlannerParams(stop_decel_max=10.0, launch_lead=0.0))):
         p = plan_steps(commands, treads, GRID, pars)
         st = p.steps[0]
         sw = p.foot_swing(1 - st.stance, st.t_end - 1e-6)

@@ -45,7 +45,7 @@ from wbl_mujoco.control.references import (
 )
 from wbl_mujoco.control.step_plan import min_jerk
 from wbl_mujoco.exceptions import WblError
-from wbl_mujoco.phase_space.geometry import GRAVITY
+from wbl_mujoco.phase_space.geometry import FOOT_HALF_LENGTH, GRAVITY
 from wbl_mujoco.robot.model import JOINT_NAMES, NV, SIDES
 
 LANDING_SINK = 0.02  # [m] the swing feet aim this far below the far tread's top (touch for sure)
@@ -191,8 +191,8 @@ class SwingTimes:
             state then (moving or not).
         touchdown: the swing feet land at this fraction of the pendulum's half period (before
             its turning point, so the CoM still moves toward the far tread).
-        hold: feet landed, hand still holding (the CoM keeps its touchdown velocity toward a
-            point over the heels, cubic Hermite), then the hand releases.
+        hold: feet landed, hand still holding (the CoM goes on from its touchdown state
+            toward a point over the feet, :func:`hold_reference`), then the hand releases.
         recover: after the release, from its state then, the CoM comes to rest at its target
             (cubic Hermite) and both hands come down beside their hips (min-jerk, from where
             they were at the release).
@@ -318,6 +318,39 @@ def hermite(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, duration: float,
     vel = (d00 * p0 + d10 * tv + d01 * p1) / duration
     acc = (a00 * p0 + a10 * tv + a01 * p1) / duration**2
     return CoMReference(pos, vel, acc)
+
+
+def hold_span(com_land: np.ndarray, vcom_land: np.ndarray, landing: np.ndarray,
+              times: SwingTimes) -> float:
+    r"""Duration [s] of the hold's CoM Hermite toward the feet (:func:`hold_reference`).
+
+    The CoM lands behind the feet (0.10-0.23 m on paper_fig6, paper_fig7, stair_crack). Where
+    its capture point :math:`\xi = x + \dot x / \omega` (:math:`\omega^2 = g / h`, h the CoM's
+    height over the landing soles) lies on or ahead of the rear sole's heel, the feet alone
+    can bring it over them: the Hermite spans the hold and the recover together, at the
+    recover's pace. Behind the heel the hand, still on the handle, must pull it there within
+    the hold. Within the hold always, the reference peaked at 2.7-3.3 m/s and on paper_fig7's
+    first swing (capture point 0.19 m ahead of the heel) the robot rolled over its left foot in
+    the recover (torso tilt 30 deg at 16.56 s); at the recover's pace always, paper_fig6's
+    second swing (landed moving back at 0.05 m/s, its capture point 1 cm behind the heel) fell
+    backward (27.99 s).
+
+    Args:
+        com_land, vcom_land: CoM position [m] and velocity [m/s] at the touchdown (world).
+        landing: (2, 3) the landed soles' targets [m] (centre, the tread's top).
+    """
+    h = max(float(com_land[2] - np.mean(landing[:, 2])), 0.1)
+    xi = float(com_land[0] + vcom_land[0] / math.sqrt(GRAVITY / h))
+    heel = float(np.min(landing[:, 0])) - FOOT_HALF_LENGTH
+    return times.hold + times.recover if xi >= heel else times.hold
+
+
+def hold_reference(com_land: np.ndarray, vcom_land: np.ndarray, target: np.ndarray,
+                   span: float, tau: float) -> CoMReference:
+    """The CoM reference of the hold, ``tau`` [s] after the touchdown: the cubic Hermite from
+    the touchdown state (position [m], velocity [m/s], world) to rest at ``target`` over the
+    feet in ``span`` [s] (:func:`hold_span`)."""
+    return hermite(com_land, vcom_land, target, span, tau)
 
 
 def pitch(rotation: np.ndarray, angle: float) -> np.ndarray:
@@ -508,6 +541,7 @@ class PendulumSwing:
             self._com_land = ctl.kin.com.copy()
             self._vcom_land = ctl.kin.com_velocity().copy()
             self._com_target = np.r_[tg.landing[:, 0].mean(), 0.0, self._com_land[2]]
+            self._hold_span = hold_span(self._com_land, self._vcom_land, tg.landing, tm)
             self._torso_land = self._torso_swing
         elif ph is SwingPhase.HOLD and tau >= tm.hold:
             self._enter(SwingPhase.RECOVER, t)
@@ -576,7 +610,8 @@ class PendulumSwing:
                                              t_td, tau)
         elif ph is SwingPhase.HOLD:
             torso = self._torso_land
-            com = hermite(self._com_land, self._vcom_land, self._com_target, tm.hold, tau)
+            com = hold_reference(self._com_land, self._vcom_land, self._com_target,
+                                 self._hold_span, tau)
         else:  # recover, stand: arm down, CoM to its rest, torso upright
             rec = min(tau if ph is SwingPhase.RECOVER else tm.recover, tm.recover)
             com = hermite(self._com_release, self._vcom_release, self._rest, tm.recover, rec)

@@ -18,6 +18,14 @@ class PlannerParams:
             the CoM height path this much higher: the stance knee, 1.6-1.9 rad bent at the
             walking height, holds the slow drop (q0_2) within its 300 N m only so (measured:
             without it the QP turned infeasible there, the relaxed solution asking -488 N m).
+            It also keeps the upper (trailing) stance ankle off its dorsiflexion limit at the
+            drop's end: with 0.05 m it stood at -1.18 of -1.2 rad from the switch on
+            (stairs_huge step 5), the pelvis pitched back 30 deg, the next step's swing leg
+            left the upper tread at its hip and ankle limits, the pelvis rolled 15 deg and
+            the CoM ran 2-8 cm off its lateral plan (stairs_huge, long_drops and paper_fig6
+            all fell one or two steps after a huge drop). With 0.155 m the ankle is at -0.9
+            rad at the switch; long_drops and paper_fig6 pass (the latter from 5 of 5 starts;
+            0 of 4 perturbed at 0.125, 2 of 4 at 0.14; stairs_huge falls in step 6 at 0.17).
         cop_roll: alpha in [0, 1): the sagittal pendulum's CoP rolls along the stance sole with
             the CoM, x_cop = x_f + alpha (x - x_f), instead of staying on the foothold x_f (the
             paper's PIPM pivot, alpha = 0). The step's law is then the PIPM's with
@@ -88,7 +96,7 @@ class PlannerParams:
     """
 
     com_height: float = 0.88
-    drop_com_lift: float = 0.05
+    drop_com_lift: float = 0.155
     cop_roll: float = 0.0
     hip_width: float = 0.20
     turn_offset: float | None = None
