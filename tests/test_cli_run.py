@@ -206,14 +206,16 @@ def test_gate_huge_drop(tmp_path) -> None:
 
 @pytest.mark.sim
 def test_gate_long_drops(tmp_path) -> None:
-    """Two huge drops, the second a 0.7 m step: each with the fore hand braced on the rail,
-    and the steps after them (where the robot fell until session 15: the upper stance ankle at
-    its limit, ``PlannerParams.drop_com_lift``)."""
+    """paper_fig7's long steps down (0.7 m treads) at the fast keyframes with its huge drop
+    (0.15 m, a 0.7 m step): the fore hand braced on the rail, and the steps after it (where the
+    robot fell until session 15: the upper stance ankle at its limit,
+    ``PlannerParams.drop_com_lift``)."""
     report = tmp_path / "l.json"
     assert main(["run", str(SCENARIOS / "long_drops.toml"), "--quiet", "--json",
                  str(report)]) == 0
     data = json.loads(report.read_text())
-    assert sum((s["e"], s["p"]) == ("hd", "MMCM") for s in data["steps"]) == 2
+    assert [(s["e"], s["p"]) for s in data["steps"]].count(("hd", "MMCM")) == 1
+    assert len(data["steps"]) == 7
     assert data["violations"] == [] and data["qp_failures"] == 0
 
 

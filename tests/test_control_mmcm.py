@@ -286,12 +286,11 @@ def test_huge_rise_step_pushes_on_the_rail() -> None:
 
 @pytest.mark.sim
 @pytest.mark.xfail(strict=False, reason=(
-    "measured (session 15): steps 0-6 land on their treads with apex and length in their "
-    "cells (the hu pushes of steps 0 and 2, the hd brace of step 5 included); after step 5's "
-    "brace the torso rolls to 15 deg over step 6 while the lateral CoM stays 8 cm right of "
-    "its plan, step 7 (hd, q2_1) measures apex 0.927 m/s and length 0.748 m and the right "
-    "upper arm meets rail_right_7 at 6.657 s; the robot falls in step 8; 38 QP fallbacks, all "
-    "from step 7 on; CoM RMS 6.1 cm"))
+    "measured (session 15): no fall, no QP failure, all 9 steps land on their treads with "
+    "steps 0-7 in their cells (the hu pushes of steps 0 and 2, the hd braces of steps 5 and 7 "
+    "included); the right upper arm touches rail_right_7 at 6.967 s (the end of step 7, the "
+    "second huge drop) and again in step 8, whose apex is 0.693 m/s for [0.70, 0.90] (q2_1); "
+    "CoM RMS 13 cm (the last step and the final stop)"))
 def test_stairs_huge_walks_with_arm_contacts() -> None:
     driver = make_driver()
     result, _ = _run(driver, None)

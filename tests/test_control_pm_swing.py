@@ -65,13 +65,13 @@ def test_a_start_moving_away_from_the_handle_still_swings_across() -> None:
         math.sqrt(2.0 * Pendulum.energy(PIVOT, com, np.array([-0.1, 0.0, 0.0]))), abs=2e-3)
 
 
-def test_the_hold_pulls_the_com_over_the_feet_only_with_its_capture_point_behind_the_heel(
-) -> None:
+def test_the_hold_pulls_the_com_over_the_feet_unless_its_capture_point_is_well_ahead() -> None:
     """Touchdown states measured on paper_fig7's first swing (0.74 m/s forward, 0.23 m behind
-    the feet: the capture point ahead of the rear heel) and paper_fig6's second (moving back at
-    0.05 m/s, the capture point just behind the heel). The first moves toward the feet at the
-    recover's pace, below its touchdown speed (within the hold alone it peaked at 3.3 m/s) and
-    still moving at the release; the second is pulled there within the hold."""
+    the feet: the capture point 0.19 m ahead of the rear heel) and paper_fig6's second (moving
+    back at 0.05 m/s, the capture point just behind the heel; the margin is
+    ``HOLD_CAPTURE_MARGIN``). The first moves toward the feet at the recover's pace, below its
+    touchdown speed (within the hold alone it peaked at 3.3 m/s) and still moving at the
+    release; the second is pulled there within the hold."""
     times = SwingTimes()
     feet7 = np.array([[8.05, 0.1, 0.03], [8.2, -0.1, 0.03]])
     land, v = np.array([7.895, 0.009, 0.937]), np.array([0.742, -0.067, 0.09])
@@ -90,4 +90,5 @@ def test_the_hold_pulls_the_com_over_the_feet_only_with_its_capture_point_behind
     feet6 = np.array([[8.95, 0.1, 0.34], [9.1, -0.1, 0.34]])
     land6, v6 = np.array([8.848, 0.022, 1.296]), np.array([-0.05, 0.151, 0.003])
     assert hold_span(land6, v6, feet6, times) == pytest.approx(times.hold)
-    assert hold_span(land6, np.array([0.1, 0.0, 0.0]), feet6, times) > times.hold  # forward
+    # forward at 0.5 m/s its capture point lies 0.16 m ahead of the heel
+    assert hold_span(land6, np.array([0.5, 0.0, 0.0]), feet6, times) > times.hold

@@ -60,6 +60,9 @@ APEX_EXCESS = 0.05
 from its lift-off state: the lift-off aims the pendulum at the keyframe's apex velocity less
 this. Measured on paper_fig6's two swings lifted from rest: 1.100 m/s for 1.054, 1.202 for
 1.174; with this lift-off 1.057 for 1.049 and 1.091 for 1.052 (the cell is [1.0, 1.2])."""
+HOLD_CAPTURE_MARGIN = 0.1
+"""[m] a landed CoM whose capture point is this far ahead of the rear heel or more is brought
+over the feet at the recover's pace (:func:`hold_span`); measured cases there."""
 LIFT_SHIFT_MAX = 0.05  # [m] largest CoM x shift of the settle toward the lift-off point
 
 
@@ -324,16 +327,17 @@ def hold_span(com_land: np.ndarray, vcom_land: np.ndarray, landing: np.ndarray,
               times: SwingTimes) -> float:
     r"""Duration [s] of the hold's CoM Hermite toward the feet (:func:`hold_reference`).
 
-    The CoM lands behind the feet (0.10-0.23 m on paper_fig6, paper_fig7, stair_crack). Where
-    its capture point :math:`\xi = x + \dot x / \omega` (:math:`\omega^2 = g / h`, h the CoM's
-    height over the landing soles) lies on or ahead of the rear sole's heel, the feet alone
-    can bring it over them: the Hermite spans the hold and the recover together, at the
-    recover's pace. Behind the heel the hand, still on the handle, must pull it there within
-    the hold. Within the hold always, the reference peaked at 2.7-3.3 m/s and on paper_fig7's
-    first swing (capture point 0.19 m ahead of the heel) the robot rolled over its left foot in
-    the recover (torso tilt 30 deg at 16.56 s); at the recover's pace always, paper_fig6's
-    second swing (landed moving back at 0.05 m/s, its capture point 1 cm behind the heel) fell
-    backward (27.99 s).
+    The CoM lands behind the feet (0.10-0.26 m on paper_fig6, paper_fig7, stair_crack and the
+    stand-alone swing). Where its capture point :math:`\xi = x + \dot x / \omega`
+    (:math:`\omega^2 = g / h`, h the CoM's height over the landing soles) lies
+    :data:`HOLD_CAPTURE_MARGIN` or more ahead of the rear sole's heel, the feet alone can bring
+    it over them: the Hermite spans the hold and the recover together, at the recover's pace.
+    Otherwise the hand, still on the handle, pulls it there within the hold. Within the hold
+    always, the reference peaked at 2.7-3.3 m/s and on paper_fig7's first swing (capture point
+    0.19 m ahead of the heel) the robot rolled over its left foot in the recover (torso tilt 30
+    deg at 16.56 s); at the recover's pace always, paper_fig6's second swing (landed moving
+    back at 0.05 m/s, its capture point 1 cm behind the heel) fell backward (27.99 s), and the
+    stand-alone swing's (0.06 m ahead) free forearm came down on the rail.
 
     Args:
         com_land, vcom_land: CoM position [m] and velocity [m/s] at the touchdown (world).
@@ -342,7 +346,7 @@ def hold_span(com_land: np.ndarray, vcom_land: np.ndarray, landing: np.ndarray,
     h = max(float(com_land[2] - np.mean(landing[:, 2])), 0.1)
     xi = float(com_land[0] + vcom_land[0] / math.sqrt(GRAVITY / h))
     heel = float(np.min(landing[:, 0])) - FOOT_HALF_LENGTH
-    return times.hold + times.recover if xi >= heel else times.hold
+    return times.hold + times.recover if xi >= heel + HOLD_CAPTURE_MARGIN else times.hold
 
 
 def hold_reference(com_land: np.ndarray, vcom_land: np.ndarray, target: np.ndarray,
