@@ -77,8 +77,9 @@ class PlannerParams:
             A first step's single support is the half of a step's after its apex; on
             stairs_huge (a huge rise first) it lasted 0.316 s for a 0.77 m, 0.23 m high swing,
             the sole struck tread 1's nose and the robot fell in step 1. With 0.03 m it lasts
-            0.37 s and the robot walks steps 0-6. The launch's CoP then starts 0.25 m behind
-            step 0's foothold (the rear foot's heel is at 0.28 m).
+            0.37 s (and with the first step's push point, ``limbs.FIRST_PUSH_OFFSETS``, the
+            robot walked steps 0-6). The launch's CoP then starts 0.25 m behind step 0's
+            foothold (the rear foot's heel is at 0.28 m).
         end_hold_s: standing still at the end (after the closing swing's settle; it holds
             the lateral shift to the middle of the feet, ``stop_shift_s``, and a rest after).
         blend_halfwidth: half width in x of the parabolic blends of the CoM height path.
