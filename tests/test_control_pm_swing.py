@@ -11,7 +11,7 @@ import pytest
 from wbl_mujoco.control.pm_swing import (
     Pendulum,
     SwingTimes,
-    hold_reference,
+    hermite,
     hold_span,
     lift_lead,
 )
@@ -78,13 +78,13 @@ def test_the_hold_pulls_the_com_over_the_feet_unless_its_capture_point_is_well_a
     target = np.array([feet7[:, 0].mean(), 0.0, land[2]])
     span = hold_span(land, v, feet7, times)
     assert span == pytest.approx(times.hold + times.recover)
-    start = hold_reference(land, v, target, span, 0.0)
+    start = hermite(land, v, target, span, 0.0)
     np.testing.assert_allclose(start.position, land)
     np.testing.assert_allclose(start.velocity, v)
     taus = np.linspace(0.0, times.hold, 101)
-    speeds = [np.linalg.norm(hold_reference(land, v, target, span, t).velocity) for t in taus]
+    speeds = [np.linalg.norm(hermite(land, v, target, span, t).velocity) for t in taus]
     assert max(speeds) <= np.linalg.norm(v) + 1e-9
-    end = hold_reference(land, v, target, span, times.hold)
+    end = hermite(land, v, target, span, times.hold)
     assert end.velocity[0] > 0.3 and land[0] < end.position[0] < target[0]
 
     feet6 = np.array([[8.95, 0.1, 0.34], [9.1, -0.1, 0.34]])

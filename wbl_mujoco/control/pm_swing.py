@@ -195,7 +195,7 @@ class SwingTimes:
         touchdown: the swing feet land at this fraction of the pendulum's half period (before
             its turning point, so the CoM still moves toward the far tread).
         hold: feet landed, hand still holding (the CoM goes on from its touchdown state
-            toward a point over the feet, :func:`hold_reference`), then the hand releases.
+            toward a point over the feet, :func:`hold_span`), then the hand releases.
         recover: after the release, from its state then, the CoM comes to rest at its target
             (cubic Hermite) and both hands come down beside their hips (min-jerk, from where
             they were at the release).
@@ -325,7 +325,8 @@ def hermite(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, duration: float,
 
 def hold_span(com_land: np.ndarray, vcom_land: np.ndarray, landing: np.ndarray,
               times: SwingTimes) -> float:
-    r"""Duration [s] of the hold's CoM Hermite toward the feet (:func:`hold_reference`).
+    r"""Duration [s] of the hold's CoM reference: the cubic Hermite (:func:`hermite`) from the
+    touchdown state to rest over the feet.
 
     The CoM lands behind the feet (0.10-0.26 m on paper_fig6, paper_fig7, stair_crack and the
     stand-alone swing). Where its capture point :math:`\xi = x + \dot x / \omega`
@@ -347,14 +348,6 @@ def hold_span(com_land: np.ndarray, vcom_land: np.ndarray, landing: np.ndarray,
     xi = float(com_land[0] + vcom_land[0] / math.sqrt(GRAVITY / h))
     heel = float(np.min(landing[:, 0])) - FOOT_HALF_LENGTH
     return times.hold + times.recover if xi >= heel + HOLD_CAPTURE_MARGIN else times.hold
-
-
-def hold_reference(com_land: np.ndarray, vcom_land: np.ndarray, target: np.ndarray,
-                   span: float, tau: float) -> CoMReference:
-    """The CoM reference of the hold, ``tau`` [s] after the touchdown: the cubic Hermite from
-    the touchdown state (position [m], velocity [m/s], world) to rest at ``target`` over the
-    feet in ``span`` [s] (:func:`hold_span`)."""
-    return hermite(com_land, vcom_land, target, span, tau)
 
 
 def pitch(rotation: np.ndarray, angle: float) -> np.ndarray:
@@ -614,8 +607,8 @@ class PendulumSwing:
                                              t_td, tau)
         elif ph is SwingPhase.HOLD:
             torso = self._torso_land
-            com = hold_reference(self._com_land, self._vcom_land, self._com_target,
-                                 self._hold_span, tau)
+            com = hermite(self._com_land, self._vcom_land, self._com_target, self._hold_span,
+                          tau)
         else:  # recover, stand: arm down, CoM to its rest, torso upright
             rec = min(tau if ph is SwingPhase.RECOVER else tm.recover, tm.recover)
             com = hermite(self._com_release, self._vcom_release, self._rest, tm.recover, rec)

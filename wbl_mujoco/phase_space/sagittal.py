@@ -90,20 +90,18 @@ def _stop_decel(lay: Layout, j: int, rest: float, p, before: LocomotionMode | No
     return a
 
 
-def _launch_target(lay: Layout, p, omega: float) -> tuple[float, float]:
-    """The state (x [m], xdot [m/s]) the launch from rest ends in: on step 0's pendulum curve
-    (apex velocity v_0 over the foothold x_0), ``launch_lead`` d behind the foothold,
-    xdot = sqrt(v_0^2 + omega^2 d^2), d at most half the launch's travel."""
-    v0 = _entry_velocity(lay, 0)
-    d = min(p.launch_lead, 0.5 * (lay.X[0] - lay.x_rest0))
-    d = max(d, 0.0)
-    return lay.X[0] - d, (v0 * v0 + (omega * d) ** 2) ** 0.5
-
-
 def _hyperbola(lay: Layout, j: int, omega: float) -> PIPM:
     m = PIPM(lay.X[j], omega)
     m.set_initial_state(lay.X[j], _entry_velocity(lay, j))
     return m
+
+
+def _launch_target(lay: Layout, p, omega: float) -> tuple[float, float]:
+    """The state (x [m], xdot [m/s]) the launch from rest ends in: on step 0's pendulum curve
+    (its keyframe apex over the foothold), ``launch_lead`` behind the foothold, at most half
+    the launch's travel."""
+    x = lay.X[0] - max(min(p.launch_lead, 0.5 * (lay.X[0] - lay.x_rest0)), 0.0)
+    return x, _hyperbola(lay, 0, omega).phase_velocity_sq(x) ** 0.5
 
 
 def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sagittal:
