@@ -18,6 +18,8 @@ Measured (single-threaded BLAS, the tree of 12 Dec 23:45): no fall, no violation
 [0, 0.1] x [0.1, 0.2]); its contact mismatch 0.010-0.012 s of the monitor's 0.05 s (the rear
 foot at full stretch flickers in the deceleration); the first step after the relaunch is
 still 1.04 cm above its tread at its planned touchdown (it touches down 20-40 ms later).
+The closing foot lands within 1 cm of its planned foothold (with the walking foot weight
+instead of :data:`~wbl_mujoco.control.walk_tuning.STOP_FOOT_WEIGHT` it ran 2.3 cm past it).
 
 The unit tests check the two things that make the stop walkable: the stop posture of a stop
 inside the walk (:class:`~wbl_mujoco.control.stop_posture.StopPosture`: rise in the closing
@@ -243,6 +245,9 @@ def _assert_stopped_for_the_human(driver: ScenarioDriver, result: DriveResult,
     assert m.apex_velocity is not None and m.step_length is not None
     assert cell.contains(m.apex_velocity, m.step_length), summary
     assert m.contact_mismatch <= CONTACT_TOLERANCE, summary
+    # the closing foot lands where planned: the relaunch's length is measured from it
+    assert abs(m.step_length - stop.planned_step_length) < 0.01, (
+        m.step_length, stop.planned_step_length)
     # the human came, stood and left; the robot kept off its tread while it was there, and
     # stepped onto it after
     human_tread = driver.scene.scenario.treads[driver.scene.humans[0].tread]

@@ -88,6 +88,7 @@ from wbl_mujoco.control.walk_tuning import (
     SETTLE_S,
     STOP_COM_HEIGHT,
     STOP_CORNER_FMIN,
+    STOP_FOOT_WEIGHT,
     STOP_PELVIS_GAINS,
     SWING_HAND,
     SWING_MAX_S,
@@ -281,7 +282,7 @@ class ScenarioDriver:
         self.hand_box = HandBox.from_model(self.model, ROBOT_PREFIX)
         self._plan_changed()
         self.standing_height = self._standing_height()
-        self._pelvis_stop = False
+        self._stop_firm = False
         self.t0 = 0.0  # simulation time [s] at which the current walk's plan clock started
         self._k_now = 0
         self.swing: PendulumSwing | None = None
@@ -380,8 +381,8 @@ class ScenarioDriver:
         [s] more, at most 1.5 times each walk's plan length, :data:`SWING_MAX_S` per swing)."""
         m, ctl = self.model, self.controller
         d = self.initial_state()
-        self._pelvis_stop = True
-        self._stop_pelvis(0.0, 0)
+        self._stop_firm = True
+        self._stop_gains(0.0, 0)
         idx = ctl.index
         dt = float(m.opt.timestep)
         replans: list[tuple[float, str]] = []
@@ -451,7 +452,7 @@ class ScenarioDriver:
                 support, refs = self._gate(self._touchdown, ctrl_ref, phase.support,
                                            phase.references, touching, dt)
                 support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
-                self._stop_pelvis(tau, ref.k)
+                self._stop_gains(tau, ref.k)
                 ctl.allow_heel_off(self._heel_off_feet(ref.k))
             else:
                 k = self._k_now
@@ -467,7 +468,7 @@ class ScenarioDriver:
                     # driver's own arm and pelvis weights on top
                     self._released = True
                     self._set_arm_weights((True, True))
-                    self._pelvis_stop = False  # the walking pelvis gains are on
+                    self._stop_firm = False  # the walking pelvis and foot gains are on
             self._k_now = k
             ctl.set_support(support)
             ctl.set_references(refs)
@@ -644,22 +645,25 @@ class ScenarioDriver:
         self._plan_changed()
         self._blend = (old, tau)
 
-    def _stop_pelvis(self, tau: float, k: int) -> None:
-        """Level the pelvis firmly (:data:`STOP_PELVIS_GAINS`) and press every sole corner with
-        at least :data:`STOP_CORNER_FMIN` from the closing swing of the final stop on and, in a
-        stop inside the walk, from its closing swing until its relaunch
-        (:meth:`StopPosture.firm`); the walking gains elsewhere."""
+    def _stop_gains(self, tau: float, k: int) -> None:
+        """From the closing swing of the final stop on and, in a stop inside the walk, from
+        its closing swing until its relaunch (:meth:`StopPosture.firm`): level the pelvis
+        firmly (:data:`STOP_PELVIS_GAINS`), track the closing foot closely
+        (:data:`STOP_FOOT_WEIGHT`) and press every sole corner with at least
+        :data:`STOP_CORNER_FMIN`; the walking gains elsewhere."""
         sp = self.stop_posture
         stop = sp is not None and sp.firm(tau, k)
-        if stop == self._pelvis_stop:
+        if stop == self._stop_firm:
             return
-        self._pelvis_stop = stop
-        g = self.controller.gains
+        self._stop_firm = stop
+        ctl = self.controller
+        g = ctl.gains
         w, kp, kd = STOP_PELVIS_GAINS if stop else (g.pelvis_weight, g.pelvis_kp, g.pelvis_kd)
-        task = self.controller.pelvis_task
-        task.set_weight(w)
-        task.set_gains(kp, kd)
-        self.controller.corner_fmin = STOP_CORNER_FMIN if stop else None
+        ctl.pelvis_task.set_weight(w)
+        ctl.pelvis_task.set_gains(kp, kd)
+        for task in ctl.foot_tasks:
+            task.set_weight(STOP_FOOT_WEIGHT if stop else g.foot_weight)
+        ctl.corner_fmin = STOP_CORNER_FMIN if stop else None
 
     def _heel_off_feet(self, k_local: int) -> tuple[bool, bool]:
         """The stance foot of walk step ``k_local`` may lift its heel when the step goes down
