@@ -8,6 +8,7 @@ import pytest
 from phase_fixtures import E, cmd, make_treads
 
 from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams
+from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.footholds import plan_footholds
 from wbl_mujoco.phase_space.swing import (
     HORIZONTAL_START,
@@ -15,7 +16,7 @@ from wbl_mujoco.phase_space.swing import (
     Swing,
     horizontal_start,
 )
-from wbl_mujoco.spec.vocabulary import Keyframe
+from wbl_mujoco.spec.vocabulary import STOP, Keyframe
 
 TOE = 0.11
 MARGIN = 0.04
@@ -95,3 +96,29 @@ def test_moderate_risers_get_no_extra_room() -> None:
     free = plan_footholds(commands, treads, KeyframeGrid(3),
                           PlannerParams(com_height=0.73, riser_clearance=0.0))
     assert plan_footholds(commands, treads, KeyframeGrid(3), p) == pytest.approx(free)
+
+
+
+def test_soft_cells_keep_planted_footholds_where_hard_cells_cannot() -> None:
+    """A replan whose planted footholds leave two stops no room (random_50 draw 4: a stop on
+    each of two 0.6 m treads after a planted step): with hard cells there are no footholds;
+    with ``soft_cells`` the planted ones stay and the lengths leave their cells by as little
+    as the treads allow. Before, the driver then planned without pins and moved the planted
+    stance foot 11 cm back."""
+    treads = make_treads([(0.0, 0.6, False, None), (0.15, 0.6, False, None),
+                          (0.07, 0.6, False, 2.0), (0.0, 0.6, False, 2.0),
+                          (0.0, 0.6, False, None)])
+    q, stop = Keyframe(1, 1), Keyframe(special=STOP)
+    grid = KeyframeGrid(3)
+    commands = [cmd(0, E.HU, q, 0, 1), cmd(1, E.HA, stop, 1, 1), cmd(2, E.MU, q, 1, 2),
+                cmd(3, E.HA, stop, 2, 2), cmd(4, E.MU, q, 2, 3)]
+    p = PlannerParams(com_height=0.73)
+    pinned = {0: 0.09, 1: 0.68}
+    with pytest.raises(PlanError):
+        plan_footholds(commands, treads, grid, p, pinned=pinned)
+    xs = plan_footholds(commands, treads, grid, p, pinned=pinned, soft_cells=True)
+    assert xs[0] == pytest.approx(0.09) and xs[1] == pytest.approx(0.68)
+    lengths = [xs[c.k + 1] - xs[c.k] for c in commands]
+    excess = [max(grid.cell(c.q).l_lo - d, d - grid.cell(c.q).l_hi, 0.0)
+              for c, d in zip(commands, lengths, strict=True)]
+    assert 0.0 < sum(excess) < 0.05, lengths

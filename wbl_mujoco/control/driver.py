@@ -306,11 +306,11 @@ class ScenarioDriver:
         swing belongs to the PM step)."""
         return self.walk.k0 + k_local
 
-    def _plan_walk(self, k0: int, pinned: Mapping[int, float] | None = None
-                   ) -> tuple[WalkSpan, Plan]:
+    def _plan_walk(self, k0: int, pinned: Mapping[int, float] | None = None,
+                   soft_cells: bool = False) -> tuple[WalkSpan, Plan]:
         """The walk from step ``k0`` (:func:`~wbl_mujoco.phase_space.walks.plan_walk`)."""
         return plan_walk(self.commands, k0, self.plan_treads, self.grid, self.params,
-                         self.waits, pinned)
+                         self.waits, pinned, soft_cells)
 
     def _plan_changed(self) -> None:
         """Derived state of a new plan: the stop posture, the switch times, the pushes."""
@@ -615,7 +615,12 @@ class ScenarioDriver:
 
         The new plan keeps the footholds already planted and the landing of the step under
         way; failing that (a new stop with no room on the tread), the planted ones only;
-        failing that, none. A landing moved under a foot in the air lands short of it: on
+        failing that, the planted ones with step lengths that may leave their keyframe cells
+        (``soft_cells``: the relation monitor then reports the step; a plan that moved a
+        planted foothold moved the CoM's plan off the foot that stands there: on
+        ``random_50`` draw 4 a second stop moved the stance foothold of step 0 11 cm back
+        under way, the swing foot landed 0.235 m ahead and the robot fell); failing that,
+        none. A landing moved under a foot in the air lands short of it: on
         ``random_50`` draw 1 a stop for a human replanned step 0's landing 4 cm back at 0.7 s
         (the step's length then 1 cm inside its cell) and the foot landed 3.3 cm short of that
         (measured length 0.427 m, cell [0.45, 0.55])."""
@@ -634,9 +639,9 @@ class ScenarioDriver:
         aiming = dict(planted)
         if k_now < len(old.steps):
             aiming[k_now + 1] = float(old.steps[k_now].landing[0])
-        for pinned in (aiming, planted):
+        for pinned, soft in ((aiming, False), (planted, False), (planted, True)):
             try:
-                self.walk, self.plan = self._plan_walk(self.k0, pinned)
+                self.walk, self.plan = self._plan_walk(self.k0, pinned, soft)
                 break
             except PlanError:
                 continue

@@ -5,7 +5,8 @@ stays on its tread (the sole ``foothold_margin`` inside its edges; a stop's clos
 use the whole tread, except in a plan that starts in its stop: there x_1 is where the other
 foot stands at t = 0; its toe ``riser_clearance`` more behind the riser of a huge rise
 ahead, when the program stays feasible with it), and each step's length x_{k+1} - x_k lies
-inside the keyframe cell T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds). Among
+inside the keyframe cell T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds; with
+``soft_cells`` a length may leave its cell, at :data:`SOFT_CELL_WEIGHT` per metre). Among
 those, the program minimises the weighted L1 distance to the preferred values: the keyframe
 step length, then the tread centre, and a stop's ``stop_step``. A caller's preferred
 footholds (``prefer``) come before all of those.
@@ -29,21 +30,32 @@ from wbl_mujoco.world.scenario import HUGE_RISE, Tread
 def plan_footholds(commands: Sequence[StepCommand], treads: Sequence[Tread],
                    grid: KeyframeGrid, p: PlannerParams,
                    pinned: Mapping[int, float] | None = None,
-                   prefer: Mapping[int, float] | None = None) -> list[float]:
+                   prefer: Mapping[int, float] | None = None,
+                   soft_cells: bool = False) -> list[float]:
     """x_0..x_K [m] (see the module docstring). Raises PlanError when no footholds exist.
 
     The step lengths are kept 1 cm inside their cells when that is feasible, 2 mm otherwise.
     ``pinned`` fixes x_j [m] for the given j (a replan keeps the footholds already planted);
     ``prefer`` pulls x_j toward a value [m] with the largest weight (:data:`PREFER_WEIGHT`),
-    clamped to x_j's tread (the walk to a gap's edge before a swing).
+    clamped to x_j's tread (the walk to a gap's edge before a swing). ``soft_cells``: the
+    step lengths' cells become costs instead of bounds (a replan whose planted footholds leave
+    no lengths inside their cells: the steps then leave them by as little as the treads allow,
+    and the relation monitor sees it, instead of a plan that moves a planted foot).
     """
-    for inset, risers in ((0.01, True), (0.002, True), (0.01, False), (0.002, False)):
-        try:
-            return _solve(commands, treads, grid, p, inset, pinned or {}, prefer or {},
-                          risers)
-        except PlanError as err:
-            last = err
+    insets = (0.002,) if soft_cells else (0.01, 0.002)  # soft: always feasible, keep it tight
+    for risers in (True, False):
+        for inset in insets:
+            try:
+                return _solve(commands, treads, grid, p, inset, pinned or {}, prefer or {},
+                              risers, soft_cells)
+            except PlanError as err:
+                last = err
     raise last
+
+
+SOFT_CELL_WEIGHT = 1000.0
+"""LP weight [1/m] of a step length outside its keyframe cell with ``soft_cells`` (above every
+other term: a length leaves its cell only where the treads and the pins leave no other way)."""
 
 
 PREFER_WEIGHT = 10.0
@@ -67,7 +79,7 @@ def _front_room(treads: Sequence[Tread], t: int, p: PlannerParams, risers: bool)
 
 def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
            p: PlannerParams, inset: float, pinned: Mapping[int, float],
-           prefer: Mapping[int, float], risers: bool) -> list[float]:
+           prefer: Mapping[int, float], risers: bool, soft_cells: bool = False) -> list[float]:
     K = len(commands)
     n = K + 1
     bounds: list[tuple[float, float]] = []
@@ -108,24 +120,29 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
         if 0 <= j < n:
             bounds[j] = (x, x)
     nt = len(terms)
-    # variables: x (n), e (nt) >= |a.x - t|
+    ns = len(rows) if soft_cells else 0
+    # variables: x (n), e (nt) >= |a.x - t|, with soft cells s (ns) >= each length's excess
+    nv = n + nt + ns
     a_ub, b_ub = [], []
     for j, (coef, target, _) in enumerate(terms):
         for sgn in (1.0, -1.0):
-            row = np.zeros(n + nt)
+            row = np.zeros(nv)
             for i, v in coef.items():
                 row[i] = sgn * v
             row[n + j] = -1.0
             a_ub.append(row)
             b_ub.append(sgn * target)
-    for (i, j), l_lo, l_hi in zip(rows, lo, hi, strict=True):
-        row = np.zeros(n + nt)
-        row[j], row[i] = 1.0, -1.0
-        a_ub += [row, -row]
-        b_ub += [l_hi, -l_lo]
-    cost = np.r_[np.zeros(n), [w for _, _, w in terms]]
+    for s, ((i, j), l_lo, l_hi) in enumerate(zip(rows, lo, hi, strict=True)):
+        for sgn, bound in ((1.0, l_hi), (-1.0, -l_lo)):  # lo - s <= x_j - x_i <= hi + s
+            row = np.zeros(nv)
+            row[j], row[i] = sgn, -sgn
+            if soft_cells:
+                row[n + nt + s] = -1.0
+            a_ub.append(row)
+            b_ub.append(bound)
+    cost = np.r_[np.zeros(n), [w for _, _, w in terms], np.full(ns, SOFT_CELL_WEIGHT)]
     res = linprog(cost, A_ub=np.array(a_ub), b_ub=np.array(b_ub),
-                  bounds=bounds + [(0.0, None)] * nt, method="highs")
+                  bounds=bounds + [(0.0, None)] * (nt + ns), method="highs")
     if res.status != 0:
         bad = [b for b in bounds if b[0] > b[1]]
         why = "a tread is shorter than a foot" if bad else (

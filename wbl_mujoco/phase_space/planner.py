@@ -88,10 +88,10 @@ def _human_tread(treads: Sequence[Tread], c: StepCommand) -> Tread | None:
 def _layout(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: KeyframeGrid,
             p: PlannerParams, waits: Mapping[int, float] | None = None,
             pinned: Mapping[int, float] | None = None,
-            prefer: Mapping[int, float] | None = None, end_in_stop: bool = False
-            ) -> tuple[Layout, list[float], tuple[float, float]]:
+            prefer: Mapping[int, float] | None = None, end_in_stop: bool = False,
+            soft_cells: bool = False) -> tuple[Layout, list[float], tuple[float, float]]:
     c0 = commands[0].from_tread
-    X = plan_footholds(commands, treads, grid, p, pinned, prefer)
+    X = plan_footholds(commands, treads, grid, p, pinned, prefer, soft_cells)
     x0 = X[0]
     Zt = [treads[c0].height] + [treads[c.to_tread].height for c in commands]
     v: list[float] = []
@@ -169,7 +169,7 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
                waits: Mapping[int, float] | None = None,
                pinned: Mapping[int, float] | None = None,
                prefer: Mapping[int, float] | None = None, *,
-               end_in_stop: bool = False) -> Plan:
+               end_in_stop: bool = False, soft_cells: bool = False) -> Plan:
     """Plan the walking steps ``commands`` over ``treads`` (see the module docstring); a PM
     command is a PlanError (plan the walks around a swing with :func:`~.walks.plan_walks`).
 
@@ -178,7 +178,8 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     the tread ahead (a plan made in advance). The closed loop passes its own: the stop ends when
     the sensor sees the tread clear, not at a time written in the scenario. ``pinned`` fixes
     sagittal footholds x_j [m] (stance foothold of step j): a replan keeps the planted ones;
-    ``prefer`` pulls footholds toward given x_j [m] (see :func:`plan_footholds`).
+    ``prefer`` pulls footholds toward given x_j [m]; ``soft_cells`` lets step lengths leave
+    their keyframe cells where the pins leave no other way (see :func:`plan_footholds`).
 
     ``end_in_stop``: the last step is a stop (SLM) that a swing follows (a human beyond the
     gap, :func:`~.walks.plan_walk`): the plan ends in that stop's hold, at rest over its stance
@@ -188,7 +189,8 @@ def plan_steps(commands: Sequence[StepCommand], treads: Sequence[Tread],
     grid = grid or KeyframeGrid()
     p = params or PlannerParams()
     _check(commands, treads, end_in_stop)
-    lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer, end_in_stop)
+    lay, Zt, feet0 = _layout(commands, treads, grid, p, waits, pinned, prefer, end_in_stop,
+                             soft_cells)
     K = len(commands)
     w0 = math.sqrt(p.g / p.com_height)
     roll = p.sagittal_rate

@@ -109,13 +109,14 @@ def final_landing(tread: Tread) -> tuple[tuple[float, float, float], ...]:
 def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
               grid: KeyframeGrid, params: PlannerParams,
               waits: Mapping[int, float] | None = None,
-              pinned: Mapping[int, float] | None = None) -> tuple[WalkSpan, Plan]:
+              pinned: Mapping[int, float] | None = None, soft_cells: bool = False
+              ) -> tuple[WalkSpan, Plan]:
     """Plan the walk that starts at global step ``k0`` (module docstring): up to the next PM
     step, ending with the feet at the gap's edge; after a swing (``k0`` > 0 following a PM
     step), from the landing stance (:func:`landing_feet`; a walk that starts with a stop starts
     in its hold, at rest on those feet; a walk whose last step is a stop ends in its hold,
     the closed front foot at the edge). ``waits`` (global step -> SLM wait [s]) and ``pinned``
-    (the walk's own index -> foothold x [m]) as in :func:`plan_steps`."""
+    (the walk's own index -> foothold x [m]) and ``soft_cells`` as in :func:`plan_steps`."""
     span = span_at(commands, k0)
     if span.k1 == k0:
         raise PlanError(f"step {k0}: a swing needs a walking step before it (to the gap's "
@@ -141,7 +142,7 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
     prefer = {len(cmds): edge_foothold(treads[cmds[-1].to_tread], p)} if span.swing_after \
         else {}
     plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer,
-                      end_in_stop=end_in_stop)
+                      end_in_stop=end_in_stop, soft_cells=soft_cells)
     return span, plan
 
 
