@@ -615,15 +615,15 @@ class ScenarioDriver:
 
         The new plan keeps the footholds already planted and the landing of the step under
         way; failing that (a new stop with no room on the tread), the planted ones only;
-        failing that, the planted ones with step lengths that may leave their keyframe cells
+        failing that, the same two with step lengths that may leave their keyframe cells
         (``soft_cells``: the relation monitor then reports the step; a plan that moved a
         planted foothold moved the CoM's plan off the foot that stands there: on
         ``random_50`` draw 4 a second stop moved the stance foothold of step 0 11 cm back
-        under way, the swing foot landed 0.235 m ahead and the robot fell); failing that,
-        none. A landing moved under a foot in the air lands short of it: on
-        ``random_50`` draw 1 a stop for a human replanned step 0's landing 4 cm back at 0.7 s
-        (the step's length then 1 cm inside its cell) and the foot landed 3.3 cm short of that
-        (measured length 0.427 m, cell [0.45, 0.55])."""
+        under way, and the robot fell in step 1; with the planted footholds and the landing
+        kept it walks 20 steps); failing that, none. A landing moved under a foot in the air
+        lands short of it: on ``random_50`` draw 1 a stop for a human replanned step 0's
+        landing 4 cm back at 0.7 s (the step's length then 1 cm inside its cell) and the foot
+        landed 3.3 cm short of that (measured length 0.427 m, cell [0.45, 0.55])."""
         if not isinstance(self.clock, RealTimeClock):
             raise TypeError("replanning needs the real-time plan clock")
         self.commands = tuple(replan.commands)
@@ -639,7 +639,8 @@ class ScenarioDriver:
         aiming = dict(planted)
         if k_now < len(old.steps):
             aiming[k_now + 1] = float(old.steps[k_now].landing[0])
-        for pinned, soft in ((aiming, False), (planted, False), (planted, True)):
+        for pinned, soft in ((aiming, False), (planted, False), (aiming, True),
+                             (planted, True)):
             try:
                 self.walk, self.plan = self._plan_walk(self.k0, pinned, soft)
                 break
