@@ -183,8 +183,9 @@ STOP_FOOT_WEIGHT = 200.0
 the closing foot lands fixes the relaunch's step length. With the walking weight the foot
 lagged its 0.7 m, 0.5 s closing swing by 3 cm and then ran 2.4 cm past its foothold (measured
 on paper_fig7's stop before the human, step 17: 11.126 m for 11.102); the relaunch, planned
-2 mm inside its cell's lower edge by the treads, then measured 0.534 m for [0.55, 0.65]
-(steps 18 and 19 failed). With 200: 0.4 cm past it, and steps 18-31 pass."""
+2 mm inside its cell's lower edge (:mod:`~wbl_mujoco.phase_space.footholds`), then measured
+0.534 m for [0.55, 0.65] (steps 18 and 19 failed). With 200: 0.4 cm past it, and steps 18-31
+pass."""
 
 STOP_PELVIS_GAINS = (20.0, 100.0, 20.0)
 """QP weight, kp [1/s²], kd [1/s] of the pelvis orientation task (level, the torso's heading)
