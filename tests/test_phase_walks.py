@@ -13,6 +13,7 @@ from wbl_mujoco.control.driver import ScenarioDriver
 from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps, plan_steps
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.walks import (
+    EDGE_REST_OFFSET,
     LANDING_STAGGER,
     SWING_LANDING_MARGIN,
     edge_foothold,
@@ -69,6 +70,20 @@ def test_walk_to_the_gap_ends_at_its_edge_and_the_next_starts_landed(crack) -> N
                                                        + LANDING_STAGGER)
     feet_x = sorted(p[0] for p in plan1.initial_state.foot_pos)
     assert feet_x[1] - feet_x[0] == pytest.approx(LANDING_STAGGER)
+
+
+def test_the_walk_to_the_gap_comes_to_rest_over_its_closed_feet(crack) -> None:
+    """Before a swing the final stop rests the CoM over the front foot x_K
+    (:data:`EDGE_REST_OFFSET`), not ``slm_rest_offset`` behind it as a walk's final stop
+    elsewhere does (there the CoM was 2 cm inside the heels of the closed feet)."""
+    sc, cmds = crack
+    (_, plan0), (_, plan1) = plan_walks(cmds, sc.treads, GRID, PARAMS)
+    x_k = plan0.steps[-1].landing[0]
+    assert plan0.sample(plan0.t_end).com_pos[0] == pytest.approx(x_k + EDGE_REST_OFFSET,
+                                                                 abs=1e-6)
+    last = plan1.steps[-1].landing[0]  # the walk after the swing ends as any walk
+    assert plan1.sample(plan1.t_end).com_pos[0] == pytest.approx(last + PARAMS.slm_rest_offset,
+                                                                 abs=1e-6)
 
 
 def test_the_driver_plans_the_first_walk(crack) -> None:

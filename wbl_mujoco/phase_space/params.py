@@ -50,6 +50,9 @@ class PlannerParams:
             centre, a CoM at the walking height 0.73 m decelerated at 2.2 m/s^2 has its CoP
             0.16 m ahead, inside the toe edge (0.12 m ahead of the sole centre).
         slm_rest_offset: SLM rest position relative to the stance foot (x).
+        final_rest_offset: the final stop's rest relative to the last foothold x_K (None:
+            ``slm_rest_offset``); a walk to a gap's edge sets it to
+            :data:`~.walks.EDGE_REST_OFFSET`.
         stop_step: where the free foot closes in a stop, ahead of the stance foot (x).
         close_s: duration of the closing swing of the free foot while at rest.
         settle_s: pause at rest before and after a closing swing.
@@ -107,6 +110,7 @@ class PlannerParams:
     stop_entry_swing_s: float = 0.3
     stop_decel_max: float = 2.2
     slm_rest_offset: float = -0.05
+    final_rest_offset: float | None = None
     stop_step: float = 0.15
     close_s: float = 0.6
     settle_s: float = 0.15

@@ -107,7 +107,8 @@ def _launch_target(lay: Layout, p, omega: float) -> tuple[float, float]:
 def build_sagittal(lay: Layout, p, omega: list[float], omega_final: float) -> Sagittal:
     """x(t) of the whole plan for per-step omegas [rad/s] (``p``: PlannerParams)."""
     K = len(lay.modes)
-    final_rest = lay.X[K] + p.slm_rest_offset
+    final_rest = lay.X[K] + (p.slm_rest_offset if p.final_rest_offset is None
+                             else p.final_rest_offset)
 
     def entry(j: int, before: LocomotionMode | None = None) -> tuple[LocomotionMode, float]:
         """Entry curve of step j (j == K: the final stop) and the bracket end [m]; ``before``:

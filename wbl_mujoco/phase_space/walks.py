@@ -106,6 +106,18 @@ def final_landing(tread: Tread) -> tuple[tuple[float, float, float], ...]:
     return (x, y, tread.height), (x, -y, tread.height)
 
 
+EDGE_REST_OFFSET = 0.0
+"""Where the CoM comes to rest at a gap's edge before a swing, relative to the front foot x_K
+[m]: over the closed feet. The final stop elsewhere rests ``slm_rest_offset`` (5 cm) behind
+x_K; before a swing the rear foot closes beside the front one, so that rest lies 6 cm inside
+the heels, and after a 0.7 m closing swing (random_50 draw 9, q1_2) the CoM drifted 3 cm
+behind it, 2 cm inside the heels, where the CoP cannot push it on: when the swing's approach
+moved the CoM reference forward the QP threw the free arm forward and up and the torso pitched
+past the 30 deg tilt limit before the grasp. Over the feet draw 9 swings and walks 13 steps
+instead of 3; stair_crack passes with its CoM RMS 1.73 cm instead of 1.89 (-0.025 m: the same
+draw 9, 1.76 cm)."""
+
+
 def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
               grid: KeyframeGrid, params: PlannerParams,
               waits: Mapping[int, float] | None = None,
@@ -139,6 +151,8 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
     # the feet, or where a stop right before the swing (a human beyond the gap) closes its
     # free foot; the plan then ends in that stop's hold (end_in_stop)
     end_in_stop = span.swing_after and cmds[-1].p is Mode.SLM
+    if span.swing_after and not end_in_stop:
+        p = dataclasses.replace(p, final_rest_offset=EDGE_REST_OFFSET)
     prefer = {len(cmds): edge_foothold(treads[cmds[-1].to_tread], p)} if span.swing_after \
         else {}
     plan = plan_steps(cmds, treads, grid, p, local_waits(waits or {}, span), pins, prefer,
