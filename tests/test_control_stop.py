@@ -50,6 +50,7 @@ from wbl_mujoco.phase_space import (
 )
 from wbl_mujoco.robot.model import FOOT_BODIES, FOOT_WIDTH
 from wbl_mujoco.run.baselines import nominal_world, open_loop_commands
+from wbl_mujoco.run.closed_loop import run_scenario
 from wbl_mujoco.spec.vocabulary import EnvAction, Mode
 from wbl_mujoco.world.parse import load_scenario
 from wbl_mujoco.world.scenario import Scenario
@@ -57,7 +58,8 @@ from wbl_mujoco.world.scene import build_scene
 from wbl_mujoco.world.staircase import CORRIDOR_HALF_WIDTH
 from wbl_mujoco.world.steps import intended_steps
 
-GATE = Path(__file__).resolve().parent / "gate" / "human_flat.toml"
+ROOT = Path(__file__).resolve().parent.parent
+GATE = ROOT / "tests" / "gate" / "human_flat.toml"
 GRID = KeyframeGrid(3)
 
 
@@ -300,3 +302,32 @@ def test_without_the_stop_the_robot_walks_into_the_human() -> None:
     touches = result.violations_of("contact", "human")
     assert touches, result.summary()
     assert any("foot" in limb for v in touches for limb in v.values["limbs"])
+
+
+def test_a_stop_inside_the_walk_presses_both_soles_from_its_first_tick() -> None:
+    """:meth:`StopPosture.pressed`: the whole SLM step (braking, hold, relaunch), not only
+    its firm phase (closing swing to relaunch); no step before or after it."""
+    _, plan = _plan()
+    posture = StopPosture(plan, STOP_COM_HEIGHT)
+    (k,) = [s.command.k for s in plan.steps if s.command.p is Mode.SLM]
+    t0, t1 = (float(t) for t in plan.step_intervals[k])
+    inside = np.linspace(t0, t1, 200, endpoint=False)
+    assert all(posture.pressed(float(t), k) for t in inside)
+    assert not posture.firm(t0, k)  # the braking is not firm, and pressed all the same
+    for j in (k - 1, k + 1):
+        a, b = (float(t) for t in plan.step_intervals[j])
+        assert not any(posture.pressed(float(t), j) for t in np.linspace(a, b, 50))
+
+
+@pytest.mark.sim
+def test_the_rear_foot_stays_down_while_a_stop_brakes() -> None:
+    """``random_50.toml`` draw 13, closed loop: the executive stops the robot on tread 2 for a
+    human (step 2, ld_ah). Its rear foot, 0.6 m behind the braking CoM on the tread below,
+    carries only its corners' floor; at the walking floor (2 N a corner) it lifted off for
+    0.12 s in the braking (0.05 s allowed, one foot down where ld_ah wants two). With
+    :data:`STOP_CORNER_FMIN` over the whole stop it stays down: steps 0-2 pass."""
+    scenario = load_scenario(ROOT / "scenarios" / "random_50.toml", seed=13)
+    report = run_scenario(scenario, "automaton")
+    stop = report.rows[2]
+    assert (stop.e, stop.p) == (EnvAction.HA.value, Mode.SLM.value), report.summary()
+    assert [v for v in report.violations if v.step <= 2] == [], report.summary()

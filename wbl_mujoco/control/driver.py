@@ -283,6 +283,7 @@ class ScenarioDriver:
         self._plan_changed()
         self.standing_height = self._standing_height()
         self._stop_firm = False
+        self._stop_pressed = False
         self.t0 = 0.0  # simulation time [s] at which the current walk's plan clock started
         self._k_now = 0
         self.swing: PendulumSwing | None = None
@@ -381,7 +382,7 @@ class ScenarioDriver:
         [s] more, at most 1.5 times each walk's plan length, :data:`SWING_MAX_S` per swing)."""
         m, ctl = self.model, self.controller
         d = self.initial_state()
-        self._stop_firm = True
+        self._stop_firm = self._stop_pressed = True
         self._stop_gains(0.0, 0)
         idx = ctl.index
         dt = float(m.opt.timestep)
@@ -469,6 +470,8 @@ class ScenarioDriver:
                     self._released = True
                     self._set_arm_weights((True, True))
                     self._stop_firm = False  # the walking pelvis and foot gains are on
+                    # the stop's corner floor stays on until the walk's first stop ends
+                    self._stop_pressed = False
             self._k_now = k
             ctl.set_support(support)
             ctl.set_references(refs)
@@ -654,22 +657,28 @@ class ScenarioDriver:
     def _stop_gains(self, tau: float, k: int) -> None:
         """From the closing swing of the final stop on and, in a stop inside the walk, from
         its closing swing until its relaunch (:meth:`StopPosture.firm`): level the pelvis
-        firmly (:data:`STOP_PELVIS_GAINS`), track the closing foot closely
-        (:data:`STOP_FOOT_WEIGHT`) and press every sole corner with at least
-        :data:`STOP_CORNER_FMIN`; the walking gains elsewhere."""
+        firmly (:data:`STOP_PELVIS_GAINS`) and track the closing foot closely
+        (:data:`STOP_FOOT_WEIGHT`); the walking gains elsewhere. Press every sole corner with
+        at least :data:`STOP_CORNER_FMIN` over the whole of a stop inside the walk and from
+        the final stop's closing swing on (:meth:`StopPosture.pressed`); after a swing that
+        floor stays on until the walk's first stop ends (measured: with the walking floor
+        there ``paper_fig6`` fails 1 of 8 perturbed starts, an arm on the rail in step 7)."""
         sp = self.stop_posture
         stop = sp is not None and sp.firm(tau, k)
+        pressed = sp is not None and sp.pressed(tau, k)
+        ctl = self.controller
+        if pressed != self._stop_pressed:
+            self._stop_pressed = pressed
+            ctl.corner_fmin = STOP_CORNER_FMIN if pressed else None
         if stop == self._stop_firm:
             return
         self._stop_firm = stop
-        ctl = self.controller
         g = ctl.gains
         w, kp, kd = STOP_PELVIS_GAINS if stop else (g.pelvis_weight, g.pelvis_kp, g.pelvis_kd)
         ctl.pelvis_task.set_weight(w)
         ctl.pelvis_task.set_gains(kp, kd)
         for task in ctl.foot_tasks:
             task.set_weight(STOP_FOOT_WEIGHT if stop else g.foot_weight)
-        ctl.corner_fmin = STOP_CORNER_FMIN if stop else None
 
     def _heel_off_feet(self, k_local: int) -> tuple[bool, bool]:
         """The stance foot of walk step ``k_local`` may lift its heel when the step goes down

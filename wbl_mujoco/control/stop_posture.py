@@ -175,6 +175,12 @@ class StopPosture:
         st = self._by_k.get(k)
         return st is not None and st.t0 <= tau < st.t_launch
 
+    def pressed(self, tau: float, k: int) -> bool:
+        """True while a stop wants both soles pressed down: over the whole of a stop inside
+        the walk (SLM step k: its braking, hold and relaunch, where the feet that are down
+        carry the CoM very unequally), and where :meth:`firm` is."""
+        return k in self._by_k or self.firm(tau, k)
+
     def shape(self, ref: Any) -> Any:
         """``ref`` (a plan sample) with the stop's CoM reference reshaped (see the class)."""
         if ref.k < self.n_steps:

@@ -175,7 +175,14 @@ walk keeps the CoM over its stance foot (``PlannerParams.stop_inside``), and the
 leaves the closed foot at the floor. At 2 N per corner that foot chattered on its tread (one
 to four corners off for 1 ms at a time), and over the 5.2 s stop before the human of
 paper_fig6 the relation monitor counted 0.086-0.093 s with one foot down (step 8, tolerance
-0.05 s); at 10 N: 0.009-0.028 s."""
+0.05 s); at 10 N: 0.009-0.028 s. The floor holds over the whole of a stop inside the walk
+(:meth:`~wbl_mujoco.control.stop_posture.StopPosture.pressed`), its braking and relaunch
+too: there the CoM moves from one foot to the other and the QP leaves the far one at the
+floor. Braking, the rear foot of random_50 draw 13 (0.6 m behind the CoM, on the tread below)
+lifted off for 0.12 s at 2 N; in draw 1 a foot for 0.09 s (braking and relaunch). Measured over
+draws 0-15: 144 steps instead of 122, the first monitor event later in draws 1, 11 and 13
+and earlier in none; every gate and shipped scenario as before (paper_fig6 from 4 of 4
+perturbed starts)."""
 
 STOP_FOOT_WEIGHT = 200.0
 """QP weight of the swing foot's task in a stop's closing swing (the walking one is
