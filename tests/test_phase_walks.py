@@ -10,6 +10,7 @@ import pytest
 from phase_fixtures import STOP, cracked_stop, mixed, stop_before_swing
 
 from wbl_mujoco.control.driver import ScenarioDriver
+from wbl_mujoco.control.walk_tuning import WALK_PARAMS
 from wbl_mujoco.phase_space import KeyframeGrid, PlannerParams, commands_from_steps, plan_steps
 from wbl_mujoco.phase_space.errors import PlanError
 from wbl_mujoco.phase_space.walks import (
@@ -399,3 +400,23 @@ def test_random_50_seeds_plan_as_walks(seed: int) -> None:
                 assert max(end.foot_pos[:, 0]) == pytest.approx(edge, abs=1e-9)
     ends_in_stop = [w.k1 for w, p in walks if w.swing_after and p.steps[-1].command.p is Mode.SLM]
     assert bool(ends_in_stop) == (seed in (0, 4, 6, 8, 13, 18))
+
+
+@pytest.mark.parametrize("seed", [1, 11])
+def test_a_huge_drop_after_a_stop_keeps_the_com_within_the_legs_reach(seed: int) -> None:
+    """random_50 draws 1 and 11 relaunch from a stop straight into a huge drop: its stance foot
+    is the stop's closed foot, 0.12 m ahead. The drop's CoM lift rises at most
+    ``drop_lift_slope`` per metre from the foothold before, so the CoM stays below the lifted
+    walking height over the upper sole (with the whole lift it rose to 0.95 m there, beyond
+    the leg's 0.94 m reach)."""
+    sc = load_scenario(RANDOM_50, levels=GRID.n, seed=seed)
+    cmds = commands_from_steps(intended_steps(sc, GRID))
+    (span, plan), *_ = plan_walks(cmds, sc.treads, GRID, WALK_PARAMS)
+    k = next(i for i, c in enumerate(cmds) if i > 0 and c.p is Mode.MMCM
+             and cmds[i - 1].p is Mode.SLM)
+    assert span.k0 == 0 and k < len(plan.steps)
+    step = plan.steps[k]
+    assert sc.treads[step.command.to_tread].height < sc.treads[step.command.from_tread].height
+    ts = np.linspace(plan.steps[k - 1].t_start, step.t_end, 400)
+    over = [plan.sample(float(t)).com_pos[2] - step.foothold[2] for t in ts]
+    assert max(over) < WALK_PARAMS.com_height + WALK_PARAMS.drop_com_lift

@@ -26,6 +26,13 @@ class PlannerParams:
             all fell one or two steps after a huge drop). With 0.155 m the ankle is at -0.9
             rad at the switch; long_drops and paper_fig6 pass (the latter from 5 of 5 starts;
             0 of 4 perturbed at 0.125, 2 of 4 at 0.14; stairs_huge falls in step 6 at 0.17).
+        drop_lift_slope: the lift rises at most this much per metre from the foothold before
+            (a walking step of 0.45 m or more gets all of it). A huge drop right after a stop
+            starts from the stop's closed stance, 0.12 m behind: with the whole lift there the
+            relaunch raised the CoM 0.15 m over those 0.12 m, the drop's constant vertical
+            acceleration carried it on to 0.95 m above the upper sole (the leg's reach is
+            0.94 m), and the drop ended at 0.50 m/s with 15-26 QP failures (random_50 draws 1
+            and 11, cell [0.5, 0.7]); with the slope 0.589 and 0.585 m/s, no QP failure.
         cop_roll: alpha in [0, 1): the sagittal pendulum's CoP rolls along the stance sole with
             the CoM, x_cop = x_f + alpha (x - x_f), instead of staying on the foothold x_f (the
             paper's PIPM pivot, alpha = 0). The step's law is then the PIPM's with
@@ -101,6 +108,7 @@ class PlannerParams:
 
     com_height: float = 0.88
     drop_com_lift: float = 0.155
+    drop_lift_slope: float = 0.35
     cop_roll: float = 0.0
     hip_width: float = 0.20
     turn_offset: float | None = None
@@ -152,6 +160,9 @@ class PlannerParams:
         if self.riser_clearance < 0.0:
             raise ValueError("PlannerParams.riser_clearance must be >= 0, got "
                              f"{self.riser_clearance}")
+        if self.drop_lift_slope < 0.0:
+            raise ValueError("PlannerParams.drop_lift_slope must be >= 0, got "
+                             f"{self.drop_lift_slope}")
         if self.drop_com_lift < 0.0:
             raise ValueError(f"PlannerParams.drop_com_lift must be >= 0, got {self.drop_com_lift}")
         if not 0.0 <= self.cop_roll < 1.0:

@@ -127,7 +127,10 @@ def _height(sag: Sagittal, lay: Layout, Zt: list[float], p: PlannerParams
     chain = np.asarray(Zt, dtype=float) + p.com_height
     for k, mode in enumerate(lay.modes):  # huge drops: the CoM higher over the upper foot
         if mode is Mode.MMCM and k + 1 < len(Zt) and Zt[k + 1] < Zt[k]:
-            chain[k] += p.drop_com_lift
+            lift = p.drop_com_lift
+            if k > 0:  # no steeper than drop_lift_slope from the foothold before
+                lift = min(lift, p.drop_lift_slope * (lay.X[k] - lay.X[k - 1]))
+            chain[k] += lift
     zs = list(np.interp(xs, lay.X, chain))
     ws = [p.blend_halfwidth] * len(xs)
     vert: dict[int, tuple[float, float, float]] = {}
