@@ -20,7 +20,7 @@ from wbl_mujoco.phase_space import (
     limbs,
     plan_steps,
 )
-from wbl_mujoco.phase_space.hands import HAND_CLEARANCE
+from wbl_mujoco.phase_space.hands import HAND_CLEARANCE, HAND_OFFSET, hand_timelines
 from wbl_mujoco.phase_space.mode import HYP, eval_piece
 from wbl_mujoco.phase_space.walks import plan_walks
 from wbl_mujoco.spec.vocabulary import Keyframe, Mode, SysAction
@@ -537,3 +537,19 @@ def test_a_first_huge_rise_pushes_about_the_middle_of_its_com_travel() -> None:
         assert pos[2] >= tops[under[0].index] - 1e-9, f"below the rail top at t = {t:.3f}"
         zs.append(pos[2])
     assert max(zs) == pytest.approx(max(tops[i] for i in (0, 1, 2)) + HAND_CLEARANCE, abs=1e-3)
+
+
+@pytest.mark.parametrize("gap", [0.7, 3.0])
+def test_a_hand_leaves_its_rail_over_the_whole_reach_unless_its_next_push_follows(
+        gap: float) -> None:
+    """After a push the hand moves back to its free offset over ``reach``, also when the same
+    hand pushes again seconds later (it moved back in half the time then: random_50 draw 2's
+    left hand swung 0.6 m forward in 0.2 s after a hind push and met the next rail's post);
+    only a next push whose reach starts within ``reach`` of the release halves it."""
+    reach, t0, t1 = 0.4, 1.0, 1.5
+    pt0, pt1 = (0.5, 0.4, 0.9), (2.5, 0.4, 0.9)
+    events = [(0, t0, t1, pt0, reach), (0, t1 + gap, t1 + gap + 0.3, pt1, reach)]
+    (left, _), _ = hand_timelines(events, 10.0)
+    move = next(pc for pc in left.pieces if pc[0] == "move" and pc[1] == t1)
+    assert move[3] == ("fix", pt0) and move[4] == ("free", HAND_OFFSET[0])
+    assert move[2] - move[1] == pytest.approx(reach if gap > 2 * reach else 0.5 * reach)

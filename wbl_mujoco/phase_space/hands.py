@@ -47,7 +47,8 @@ def hand_timelines(events: Sequence[tuple[int, float, float, tuple[float, float,
         pieces[h].append(("fix", t_c, t_r, pt, True))
         contacts.append(ContactInterval(("left_hand", "right_hand")[h], t_c, t_r, pt))
         nxt = [e for e in ordered if e[0] == h and e[1] > t_c]
-        back = 0.5 * reach if nxt else reach
+        # the half-length move back only when the next push's reach follows at once
+        back = 0.5 * reach if nxt and nxt[0][1] - t_r <= reach + nxt[0][4] else reach
         if not nxt or nxt[0][1] - t_r > back + nxt[0][4]:
             pieces[h].append(("move", t_r, t_r + back, ("fix", pt), ("free", HAND_OFFSET[h])))
             cursor[h] = t_r + back
