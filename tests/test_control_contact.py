@@ -175,3 +175,14 @@ def test_heel_off_rule():
     assert not HeelOffRule(margin=0.0).lifts(-1.2, -1.2, sole, flat, ahead)
     with pytest.raises(WblError):
         HeelOffRule(lead=-0.1)
+
+
+def test_swing_pitch_rule():
+    from wbl_mujoco.control.swing_pitch import SwingPitchRule
+
+    rule = SwingPitchRule(margin=0.1, share=0.1)
+    assert rule.pitch_scale(-1.15, -1.2) == pytest.approx(0.1)  # at the limit: toe may drop
+    assert rule.pitch_scale(-1.05, -1.2) == 1.0  # room left: the sole stays level
+    assert SwingPitchRule(margin=0.0).pitch_scale(-1.2, -1.2) == 1.0  # off
+    with pytest.raises(WblError):
+        SwingPitchRule(share=1.5)

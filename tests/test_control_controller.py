@@ -92,6 +92,36 @@ def test_swing_foot_reference_reaches_qp_task(scene):
     del data
 
 
+def test_toe_down_lowers_only_the_pitch_row_of_an_allowed_swing_foot_at_its_limit(scene):
+    """A swing foot whose caller allows toe-down and whose ankle sits within the rule's margin
+    of its dorsiflexion limit has its task's pitch row (world y) at the rule's share; not
+    allowed, or away from the limit, every row weighs the same."""
+    from wbl_mujoco.control.swing_pitch import PITCH_ROW
+
+    model, ctl = scene
+    data = _home(model, ctl)
+    ctl.set_support(LEFT_SUPPORT)
+    ctl.set_references(TaskReferences(com=CoMReference(ctl.kin.com)))
+    task = ctl.foot_tasks[1]
+    a = ctl._ankle_q[1]
+    lower = float(ctl.robot.model.lowerPositionLimit[a])
+    try:
+        for allowed, q, scaled in ((True, lower + 0.05, True), (False, lower + 0.05, False),
+                                   (True, lower + 0.3, False)):
+            ctl.kin.q[a] = q
+            ctl.allow_toe_down((False, allowed))
+            ctl._set_targets(ctl.references, ctl.joint_reference)
+            w = task.compute_qp_objective(ctl.kin).weight
+            share = ctl.toe_down_rule.share if scaled else 1.0
+            np.testing.assert_allclose(w[PITCH_ROW], share * task.weight[PITCH_ROW])
+            np.testing.assert_allclose(np.delete(w, PITCH_ROW), np.delete(task.weight,
+                                                                           PITCH_ROW))
+    finally:
+        ctl.allow_toe_down((False, False))
+        ctl.set_support(DOUBLE_SUPPORT)
+        ctl.reset(data)
+
+
 def test_support_set_validation():
     with pytest.raises(WblError, match="at least one contact must be active"):
         SupportSet(left_foot=False, right_foot=False)

@@ -42,6 +42,7 @@ from wbl_mujoco.control.references import (
     TaskReferences,
 )
 from wbl_mujoco.control.sole_corners import sole_corners, toe_corners
+from wbl_mujoco.control.swing_pitch import PITCH_ROW, SwingPitchRule
 from wbl_mujoco.control.tasks import AngularMomentumTask, ComTask, FrameTask, PostureTask, Task
 from wbl_mujoco.control.wbqp import QPResult, WholeBodyQP
 from wbl_mujoco.exceptions import WblError
@@ -133,6 +134,7 @@ class WholeBodyController:
         self.toe_contacts = soles(ToeContact, self.robot.toe_frames,
                                   toe_corners(model, self.index))
         self.heel_off_rule = HeelOffRule(g.heel_off_margin, g.heel_off_lead)
+        self.toe_down_rule = SwingPitchRule(g.toe_down_margin, g.toe_down_share)
         m_pin = self.robot.model
         self._ankle_q = tuple(
             int(m_pin.joints[m_pin.getJointId(f"{side}_ankle_pitch")].idx_q) for side in SIDES)
@@ -183,6 +185,7 @@ class WholeBodyController:
         self.support = DOUBLE_SUPPORT
         self._requested = DOUBLE_SUPPORT  # the caller's set (self.support adds heel-off)
         self.heel_off_allowed = (False, False)  # per foot, the caller's (a step down)
+        self.toe_down_allowed = (False, False)  # per foot, the caller's (a climbing swing)
         self._toe_hold: list[tuple[np.ndarray, np.ndarray] | None] = [None, None]
         self.references: TaskReferences | None = None
         self.last_tasks: list[Task] = []
@@ -331,6 +334,12 @@ class WholeBodyController:
         plan knows where the trailing foot is left above the next foothold (a step down)."""
         self.heel_off_allowed = (bool(feet[0]), bool(feet[1]))
 
+    def allow_toe_down(self, feet: tuple[bool, bool]) -> None:
+        """Which swing feet may pitch toe-down at their ankle's dorsiflexion limit
+        (:class:`~wbl_mujoco.control.swing_pitch.SwingPitchRule`) from now on: the caller's
+        plan knows which swings climb."""
+        self.toe_down_allowed = (bool(feet[0]), bool(feet[1]))
+
     def _update_heel_off(self) -> None:
         """Put a trailing stance foot at its dorsiflexion limit on its toe edge
         (:class:`~wbl_mujoco.control.heel_off.HeelOffRule`) when the caller allows it; it holds
@@ -416,6 +425,10 @@ class WholeBodyController:
             if not self.support.feet[i]:
                 foot = refs.feet[i]
                 task = self.foot_tasks[i]
+                a = self._ankle_q[i]
+                task.row_scale[PITCH_ROW] = self.toe_down_rule.pitch_scale(
+                    float(self.kin.q[a]), float(self.robot.model.lowerPositionLimit[a])
+                ) if self.toe_down_allowed[i] else 1.0
                 if foot is None:
                     task.set_target(*self._foot_hold[i])
                 else:

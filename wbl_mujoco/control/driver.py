@@ -93,6 +93,8 @@ from wbl_mujoco.control.walk_tuning import (
     SWING_HAND,
     SWING_MAX_S,
     SWING_TIMES,
+    TOE_DOWN_CLIMB,
+    TOE_DOWN_SHARE,
     WALK_GAINS,
     WALK_PARAMS,
     YAW_IK_COST,
@@ -455,6 +457,7 @@ class ScenarioDriver:
                 support, refs = self._gate_hands(tau, support, refs, hand_touching, dt)
                 self._stop_gains(tau, ref.k)
                 ctl.allow_heel_off(self._heel_off_feet(ref.k))
+                ctl.allow_toe_down(self._toe_down_feet(tau))
             else:
                 k = self._k_now
                 if self.hook is not None:
@@ -464,6 +467,7 @@ class ScenarioDriver:
                         replans.append((float(d.time), new_plan.reason))
                 support, refs = swing.references(d)
                 ctl.allow_heel_off((False, False))
+                ctl.allow_toe_down((False, False))
                 if swing.released and not self._released:
                     # on both feet with the walking gains (the swing applied them): the
                     # driver's own arm and pelvis weights on top
@@ -692,6 +696,20 @@ class ScenarioDriver:
         st = steps[k_local]
         down = st.landing[2] < st.foothold[2] - HEEL_OFF_DROP
         return (down and st.stance == 0, down and st.stance == 1)
+
+    def _toe_down_feet(self, tau: float) -> tuple[bool, bool]:
+        """The feet whose swing at plan time τ climbs (lands :data:`TOE_DOWN_CLIMB` or more
+        above its lift-off) and is within its first :data:`TOE_DOWN_SHARE`, outside a stop's
+        closing swing: they may pitch toe-down at their ankle's dorsiflexion limit
+        (:mod:`~wbl_mujoco.control.swing_pitch`)."""
+        if self._stop_firm:
+            return (False, False)
+        out = [False, False]
+        for f in (0, 1):
+            sw = self.plan.foot_swing(f, tau)
+            if sw is not None and sw.p1[2] > sw.p0[2] + TOE_DOWN_CLIMB:
+                out[f] = (tau - sw.t0) < TOE_DOWN_SHARE * (sw.t1 - sw.t0)
+        return (out[0], out[1])
 
     def _sample(self, tau: float) -> Reference:
         ref = self.plan.sample(tau)

@@ -47,6 +47,10 @@ class ControllerGains:
         heel_off_margin, heel_off_lead: a trailing stance foot this close to its ankle's
             dorsiflexion limit [rad], with the CoM this far ahead of its sole centre [m], goes
             on its toe edge (:class:`~wbl_mujoco.control.heel_off.HeelOffRule`; margin 0: off).
+        toe_down_margin, toe_down_share: a swing foot allowed to (early in a climbing swing)
+            this close to its ankle's dorsiflexion limit [rad] has its task's pitch row at
+            this share of its weight (:class:`~wbl_mujoco.control.swing_pitch.SwingPitchRule`;
+            margin 0: off).
     """
 
     com_weight: float = 10.0
@@ -87,3 +91,5 @@ class ControllerGains:
     qp_relax_fallback: bool = True
     heel_off_margin: float = 0.05
     heel_off_lead: float = 0.10
+    toe_down_margin: float = 0.1
+    toe_down_share: float = 0.1

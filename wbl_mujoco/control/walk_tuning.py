@@ -263,3 +263,20 @@ SWING_HAND = 1
 
 SWING_MAX_S = 12.0
 """Longest a PM step may run [s] (the reach, hang, landing and rest take about 6 s)."""
+
+TOE_DOWN_CLIMB = 0.02
+"""[m] A swing that lands this much above its lift-off climbs: its foot may pitch toe-down
+at its ankle's dorsiflexion limit (:mod:`~wbl_mujoco.control.swing_pitch`) while the swing
+is within its first :data:`TOE_DOWN_SHARE`. Measured with ``wbl run`` (pitch row at 0.1 of
+the foot weight): over the first half of every swing, whatever the ankle, ``paper_fig6`` fell
+in step 2 (51 QP failures; the swing after its huge rise); only at the ankle's limit, on
+every swing, ``paper_fig6`` passes and ``random_50`` draw 10's step 1 passes; at the limit on
+climbing swings only (these values) the same, and over ``random_50`` draws 0-15
+(``scripts/draw_progress.py``) the first monitor event comes later in draws 3 (step 2 -> 7),
+10 (1 -> 2) and 13 (4 -> 5) and earlier in none. ``stairs_huge`` fails its step 7 at 6.98 s
+instead of its step 8 at 7.32 s in both variants: the same failure, an upper arm on the rail
+after the second huge drop (its climbing swings, steps 0-3, take the rule for 0.1-0.35 s)."""
+
+TOE_DOWN_SHARE = 0.5
+"""The first share of a climbing swing in which its foot may pitch toe-down (the rise: the
+sole climbs over u in [0, 0.4], :mod:`~wbl_mujoco.phase_space.swing`)."""

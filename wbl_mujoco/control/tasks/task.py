@@ -67,6 +67,9 @@ class Task(abc.ABC):
 
     Attributes:
         enabled: False when every weight is 0 (the QP then skips the task).
+        row_scale: (k,) per-row factor on the weight in the objective (ones; a controller
+            rule may lower a row for a tick, e.g.
+            :class:`~wbl_mujoco.control.swing_pitch.SwingPitchRule`).
     """
 
     def __init__(
@@ -78,6 +81,8 @@ class Task(abc.ABC):
         self.enabled = bool(np.any(self.weight))
         self.kp = _vec(kp, dim, f"task {name!r} kp")
         self.kd = _vec(kd, dim, f"task {name!r} kd")
+        self.row_scale = np.ones(dim)
+        self._weight_eff = np.zeros(dim)  # weight * row_scale, the objective's (reused)
 
     def set_weight(self, weight: npt.ArrayLike) -> None:
         """Replace the weight (shape (1,) or (k,), >= 0; 0 disables the task)."""
@@ -118,11 +123,12 @@ class Task(abc.ABC):
         return self.reference_acceleration() + self.feedback(kin)
 
     def compute_qp_objective(self, kin: RobotKinematics) -> Objective:
-        """Objective(A = J, b = a* − J̇ν, weight)."""
+        """Objective(A = J, b = a* − J̇ν, weight · row_scale)."""
+        np.multiply(self.weight, self.row_scale, out=self._weight_eff)
         return Objective(
             self.compute_jacobian(kin),
             self.desired_acceleration(kin) - self.compute_drift(kin),
-            self.weight,
+            self._weight_eff,
         )
 
     def __repr__(self) -> str:
