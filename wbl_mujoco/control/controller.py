@@ -138,6 +138,8 @@ class WholeBodyController:
         m_pin = self.robot.model
         self._ankle_q = tuple(
             int(m_pin.joints[m_pin.getJointId(f"{side}_ankle_pitch")].idx_q) for side in SIDES)
+        # the ankle pitch's dorsiflexion limits [rad], read by the heel-off and toe-down rules
+        self._ankle_min = tuple(float(m_pin.lowerPositionLimit[a]) for a in self._ankle_q)
         self.hand_contacts = tuple(
             PointContact(
                 f"{side}_hand", self.robot.grasp_frames[i], bilateral=True, fmax=g.hand_fmax,
@@ -354,7 +356,7 @@ class WholeBodyController:
             if on and not heel[i] and not feet[1 - i] and self.heel_off_allowed[i]:
                 pose = self.kin.frame_pose(self.foot_contacts[i].frame)
                 a = self._ankle_q[i]
-                if rule.lifts(float(self.kin.q[a]), float(self.robot.model.lowerPositionLimit[a]),
+                if rule.lifts(float(self.kin.q[a]), self._ankle_min[i],
                               pose.translation, pose.rotation, self.kin.com):
                     heel[i] = True
                     self._toe_hold[i] = self._pose_of(self.toe_contacts[i].frame)
@@ -425,9 +427,8 @@ class WholeBodyController:
             if not self.support.feet[i]:
                 foot = refs.feet[i]
                 task = self.foot_tasks[i]
-                a = self._ankle_q[i]
                 task.row_scale[PITCH_ROW] = self.toe_down_rule.pitch_scale(
-                    float(self.kin.q[a]), float(self.robot.model.lowerPositionLimit[a])
+                    float(self.kin.q[self._ankle_q[i]]), self._ankle_min[i]
                 ) if self.toe_down_allowed[i] else 1.0
                 if foot is None:
                     task.set_target(*self._foot_hold[i])
