@@ -200,3 +200,52 @@ def test_the_stop_ends_when_the_tread_is_seen_clear() -> None:
     # the plans agree up to now: the replan changes only the future
     for t in (hold.t0, closed, tau):
         assert plan.sample(t).com_pos == pytest.approx(new.sample(t).com_pos, abs=1e-9)
+
+
+def _walk_to_the_dead_end(scene, params):
+    """``random_50`` draw 3's executive walked (robot placed, no physics) to its final stop."""
+    ex = Executive(scene, AutomatonDecider(make_strategy(None, SPEC)), GRID, params)
+    d = _data(scene, humans_standing=False)
+    ex.start(d)
+    plan = plan_steps(ex.commands, scene.scenario.treads, GRID, params)
+    k = 0
+    while k < len(ex.commands):
+        _place_robot(scene, d, ex.commands[k].from_tread)
+        out = ex.update(k, d, plan.steps[k].t_start, plan)
+        if out is not None:
+            plan = plan_steps(out.commands, scene.scenario.treads, GRID, params, out.waits)
+        k += 1
+    _place_robot(scene, d, ex.commands[-1].to_tread)
+    return ex, d, plan
+
+
+def test_a_dead_end_of_the_sensed_chain_continues_when_the_human_is_seen() -> None:
+    """``random_50`` draw 3: after ``mu`` at q1_0 onto tread 7, S5 allows the step onto tread
+    8 (0.6 m) only out of a stop, so with nobody there the sensed chain ends on tread 7 and the
+    walk ends in a final stop. When the human steps onto tread 8 while the robot brakes in it,
+    the executive commits the stop (ha, SLM) as the next step and plans the moves beyond it;
+    once the final stop's closing swing has begun it does not (the stop closes its free foot
+    ahead, the final stop beside)."""
+    sc = load_scenario(ROOT / "scenarios" / "random_50.toml", seed=3)
+    scene = build_scene(sc)
+    params = PlannerParams()
+    ex, d, plan = _walk_to_the_dead_end(scene, params)
+    k = len(ex.commands)
+    assert ex.commands[-1].to_tread == 7 and len(ex.trace) == k
+    t_stop = float(plan.step_intervals[-1, 1])
+    assert t_stop < plan.final_closing_start() < plan.t_end
+    assert ex.update(k, d, t_stop + 1e-3, plan) is None  # nobody there: a dead end
+    assert ex.update(k, d, t_stop + 0.15, plan) is None
+    _set_humans(scene, d, standing=True)
+    before = ex.commands
+    out = ex.update(k, d, t_stop + 0.3, plan)
+    assert out is not None and len(out.commands) > k + 1
+    assert ex.trace[-1] == DiscreteStep(k, EnvAction.HA, ex.trace[-1].q, ex.trace[-1].s,
+                                        Mode.SLM)
+    assert out.commands[k].from_tread == 7 and out.commands[k + 1].to_tread == 8
+    assert out.commands[:k] == before
+    # seen only after the closing swing has lifted its foot: the run ends there
+    ex, d, plan = _walk_to_the_dead_end(scene, params)
+    _set_humans(scene, d, standing=True)
+    assert ex.update(k, d, plan.final_closing_start(), plan) is None
+    assert len(ex.commands) == k and len(ex.trace) == k

@@ -641,8 +641,10 @@ class ScenarioDriver:
         # the footholds already planted (steps up to the current one) stay where they are,
         # and so, where the new moves allow it, does the landing of the step under way
         k_now = old.sample(tau).k
-        planted = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1,
-                                                                        len(old.steps)))}
+        n = len(old.steps)
+        planted = {j: float(old.steps[j].foothold[0]) for j in range(min(k_now + 1, n))}
+        if k_now >= n:  # in the final stop: the last step's foot has landed too
+            planted[n] = float(old.steps[-1].landing[0])
         aiming = dict(planted)
         if k_now < len(old.steps):
             aiming[k_now + 1] = float(old.steps[k_now].landing[0])

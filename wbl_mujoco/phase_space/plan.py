@@ -267,6 +267,13 @@ class Plan:
         return Reference(t, a[0], a[1], a[2], a[3:5], a[5:7], a[7:9], a[9:11],
                          (lfc, rfc, lhc, rhc), mode, k)
 
+    def final_closing_start(self) -> float:
+        """Plan time [s] at which the final stop's closing swing lifts its foot (the first foot
+        contact to end after the last step), or ``t_end`` when the plan ends without one."""
+        ends = [c.t1 for c in self.contact_schedule
+                if c.limb.endswith("foot") and self._t_last + 1e-9 < c.t1 < self.t_end]
+        return min(ends, default=self.t_end)
+
     def contacts_at(self, t: float) -> tuple[bool, bool, bool, bool]:
         """Contact flags (left foot, right foot, left hand, right hand) at t [s]."""
         out = [False] * 4

@@ -149,12 +149,17 @@ class Executive:
         current walk's plan, whose step 0 is step ``k0``."""
         if k != self._k:
             self._k = k
+            self._next_look = tau + LOOK_AHEAD_S
             if k < len(self.commands):
-                self._next_look = tau + LOOK_AHEAD_S
                 return self._boundary(k, data)
+            return self._extend(k, data, tau, plan)
+        if self._committed is None:
             return None
-        if k >= len(self.commands) or self._committed is None:
-            return None
+        if k >= len(self.commands):
+            if tau < self._next_look:
+                return None
+            self._next_look = tau + LOOK_AHEAD_S
+            return self._extend(k, data, tau, plan)
         if self.commands[k].p is Mode.SLM and tau >= self._next_sense:
             self._next_sense = tau + HOLD_SENSE_S
             out = self._hold(k, data, tau, plan, k0)
@@ -194,6 +199,26 @@ class Executive:
         if out is None and changed_k:
             out = self._replan(k, f"step {k}: sensed {cmd.e}/{cmd.q}")
         return out
+
+    def _extend(self, k: int, data: mujoco.MjData, tau: float, plan: Plan) -> Replan | None:
+        """In the final stop after the last command (k = len(commands)): the moves past it,
+        when the sensor now sees some, their first one committed at once as step k.
+
+        The sensed chain can dead-end: after some moves S5 allows the step onto the tread ahead
+        only out of a stop, and the stop is for a human who steps onto that tread while the
+        robot comes to rest (``random_50`` draw 3: tread 8, 0.6 m after 0.5 m treads, after
+        ``mu`` at q1_0). The walk then ends in the final stop before the tread; when the human
+        is seen, the stop, the step onto the tread and the moves beyond it continue the run:
+        the walk's plan is made again with them, its footholds kept, the robot braking in the
+        final stop now braking in that stop. Only until the final stop's closing swing lifts its
+        foot: the stop closes its free foot ahead of the stance foot, the final stop beside it
+        (a walk that starts from the closed stance is not built)."""
+        if self._committed is None or tau >= plan.final_closing_start():
+            return None
+        out = self._look_ahead(k - 1, data, f"final stop: moves past step {k - 1} sensed")
+        if out is None or k >= len(self.commands):
+            return out
+        return self._boundary(k, data) or out
 
     def _look_ahead(self, k: int, data: mujoco.MjData, why: str) -> Replan | None:
         """Sense the moves after the committed step k; a Replan when they changed."""
