@@ -331,3 +331,21 @@ def test_the_rear_foot_stays_down_while_a_stop_brakes() -> None:
     stop = report.rows[2]
     assert (stop.e, stop.p) == (EnvAction.HA.value, Mode.SLM.value), report.summary()
     assert [v for v in report.violations if v.step <= 2] == [], report.summary()
+
+
+@pytest.mark.sim
+def test_a_walk_ending_before_a_human_stops_for_it_and_walks_on() -> None:
+    """``random_50.toml`` draw 3, closed loop, first 11 s: the sensed chain dead-ends on tread 7
+    (S5 allows the step onto tread 8 only out of a stop) and the walk ends in a final stop
+    there; the human on tread 8 is seen as the robot brakes, the executive commits the stop
+    (step 7, ha) and the driver plans it into the walk with the footholds kept. The stop holds
+    until the human has left, relaunches onto tread 8 and walks on (before, the run ended
+    standing on tread 7, the goal not reached): steps 0-8 pass."""
+    scenario = load_scenario(ROOT / "scenarios" / "random_50.toml", seed=3)
+    report = run_scenario(scenario, "automaton", duration=11.0)
+    rows = report.rows
+    assert len(rows) >= 9, report.summary()
+    assert (rows[7].e, rows[7].p) == (EnvAction.HA.value, Mode.SLM.value), report.summary()
+    assert all(r.verdict == "ok" for r in rows[:9]), report.summary()
+    assert [v for v in report.violations if v.step <= 8 and v.monitor != "goal"] == [], \
+        report.summary()

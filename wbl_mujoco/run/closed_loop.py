@@ -331,10 +331,13 @@ def run_scenario(
     mcap: Path | None = None,
     progress: Progress | None = None,
     observer: Callable[[ScenarioDriver, mujoco.MjData], None] | None = None,
+    duration: float | None = None,
 ) -> RunReport:
     """Run ``scenario`` in closed loop with ``planner`` (one of :data:`PLANNERS`);
     ``observer`` (read only, e.g. :class:`~wbl_mujoco.run.probe.WindowProbe`) sees the driver
-    and the MuJoCo state after every control tick."""
+    and the MuJoCo state after every control tick; ``duration`` [s] of simulated time ends
+    the run early (a test of its first steps; the goal monitor then reports the feet short of
+    the last tread), None runs it to its end."""
     from wbl_mujoco.spec.wbl import wbl_spec
 
     if planner not in PLANNERS:
@@ -393,7 +396,7 @@ def run_scenario(
                              driver.current_step, len(driver.commands))
 
             try:
-                result = driver.run(on_tick=on_tick)
+                result = driver.run(duration=duration, on_tick=on_tick)
             except AssumptionViolated as exc:
                 k = len(executive.decisions) if executive is not None else 0
                 extra.append(Violation("spec", exc.clause or "env", Kind.ASSUMPTION,
