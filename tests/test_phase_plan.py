@@ -553,3 +553,24 @@ def test_a_hand_leaves_its_rail_over_the_whole_reach_unless_its_next_push_follow
     move = next(pc for pc in left.pieces if pc[0] == "move" and pc[1] == t1)
     assert move[3] == ("fix", pt0) and move[4] == ("free", HAND_OFFSET[0])
     assert move[2] - move[1] == pytest.approx(reach if gap > 2 * reach else 0.5 * reach)
+
+
+@pytest.mark.parametrize("fixture", ["flat_stop", "mixed"])
+def test_step_lengths_keep_the_cell_margin_where_the_treads_allow(fixture: str) -> None:
+    """Every planned length, a stop's closing step too, lies :data:`CELL_MARGIN` inside its
+    keyframe cell when the treads leave room (landings miss by 1-2 cm; the bare 1 cm inset
+    let the tread-centre terms put a stop's closing step at 0.11 m of [0.10, 0.20])."""
+    from wbl_mujoco.phase_space.footholds import CELL_MARGIN, plan_footholds
+
+    if fixture == "mixed":
+        treads, commands = mixed()
+    else:
+        treads = make_treads([(0.0, 0.6, False, None)] * 5 + [(0.0, 0.6, False, 2.0)]
+                             + [(0.0, 0.6, False, None)] * 4)
+        moves = [(E.MU, Keyframe(1, 1), j, j + 1) for j in range(4)] + [
+            (E.HA, STOP, 4, 4)] + [(E.MU, Keyframe(1, 1), j, j + 1) for j in range(4, 9)]
+        commands = [cmd(k, *m) for k, m in enumerate(moves)]
+    x = plan_footholds(commands, treads, GRID, PlannerParams())
+    for c, a, b in zip(commands, x, x[1:], strict=False):
+        cell = GRID.cell(c.q)
+        assert cell.l_lo + CELL_MARGIN - 1e-9 <= b - a <= cell.l_hi - CELL_MARGIN + 1e-9, c

@@ -8,8 +8,9 @@ ahead, when the program stays feasible with it), and each step's length x_{k+1} 
 inside the keyframe cell T^-1(q_k) (1 cm, or if infeasible 2 mm, inside its bounds; with
 ``soft_cells`` a length may leave its cell, at :data:`SOFT_CELL_WEIGHT` per metre). Among
 those, the program minimises the weighted L1 distance to the preferred values: the keyframe
-step length, then the tread centre, and a stop's ``stop_step``. A caller's preferred
-footholds (``prefer``) come before all of those.
+step length, then the tread centre, and a stop's ``stop_step``, and each length's shortfall
+from the band :data:`CELL_MARGIN` inside its cell's bounds. A caller's preferred footholds
+(``prefer``) come before all of those.
 """
 
 from __future__ import annotations
@@ -57,6 +58,22 @@ SOFT_CELL_WEIGHT = 1000.0
 """LP weight [1/m] of a step length outside its keyframe cell with ``soft_cells`` (above every
 other term: a length leaves its cell only where the treads and the pins leave no other way)."""
 
+
+CELL_MARGIN = 0.03
+"""Distance [m] a step length keeps from its keyframe cell's bounds where the treads allow it
+(the cells are 0.1 m wide). The measured length is the distance between the measured soles,
+and landings miss their footholds by 1-2 cm: at the bare inset (1 cm) ``random_50`` draws 0 and
+9 measured 0.550 m and 0.645 m for their cells' 0.55 and 0.65 bounds, planned at 0.56 and 0.66
+m. Without this band the tread-centre terms, summed over the footholds after a step, pull the
+chain back at the cost of one step's length, to its bound (a stop's closing 0.11 m of [0.10,
+0.20], the steps after it 0.56 m of [0.55, 0.65])."""
+
+MARGIN_WEIGHT = 6.0
+"""LP weight [1/m] of a step length's shortfall from the :data:`CELL_MARGIN` band: more than
+the tread centres of a horizon's footholds (0.5 each); with a step's keyframe-length term (3)
+less than a caller's preferred foothold (the walk to a gap's edge keeps its front foot there:
+at 8 the last step before each swing of ``paper_fig6`` moved 2 cm back and the second swing
+measured 0.663 m for its cell's [0.55, 0.65])."""
 
 PREFER_WEIGHT = 10.0
 """LP weight of a caller's preferred foothold (the others are 0.5 to 4, MMCM lengths 12)."""
@@ -121,8 +138,10 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
             bounds[j] = (x, x)
     nt = len(terms)
     ns = len(rows) if soft_cells else 0
-    # variables: x (n), e (nt) >= |a.x - t|, with soft cells s (ns) >= each length's excess
-    nv = n + nt + ns
+    nm = len(rows)
+    # variables: x (n), e (nt) >= |a.x - t|, with soft cells s (ns) >= each length's excess,
+    # b (nm) >= each length's shortfall from the CELL_MARGIN band
+    nv = n + nt + ns + nm
     a_ub, b_ub = [], []
     for j, (coef, target, _) in enumerate(terms):
         for sgn in (1.0, -1.0):
@@ -140,9 +159,16 @@ def _solve(commands: Sequence[StepCommand], treads: Sequence[Tread], grid: Keyfr
                 row[n + nt + s] = -1.0
             a_ub.append(row)
             b_ub.append(bound)
-    cost = np.r_[np.zeros(n), [w for _, _, w in terms], np.full(ns, SOFT_CELL_WEIGHT)]
+            # lo + M - b <= x_j - x_i <= hi - M + b (M from the cell's own bound, not the inset)
+            row = np.zeros(nv)
+            row[j], row[i] = sgn, -sgn
+            row[n + nt + ns + s] = -1.0
+            a_ub.append(row)
+            b_ub.append(bound + inset - CELL_MARGIN)
+    cost = np.r_[np.zeros(n), [w for _, _, w in terms], np.full(ns, SOFT_CELL_WEIGHT),
+                 np.full(nm, MARGIN_WEIGHT)]
     res = linprog(cost, A_ub=np.array(a_ub), b_ub=np.array(b_ub),
-                  bounds=bounds + [(0.0, None)] * (nt + ns), method="highs")
+                  bounds=bounds + [(0.0, None)] * (nt + ns + nm), method="highs")
     if res.status != 0:
         bad = [b for b in bounds if b[0] > b[1]]
         why = "a tread is shorter than a foot" if bad else (
