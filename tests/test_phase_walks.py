@@ -73,6 +73,30 @@ def test_walk_to_the_gap_ends_at_its_edge_and_the_next_starts_landed(crack) -> N
     assert feet_x[1] - feet_x[0] == pytest.approx(LANDING_STAGGER)
 
 
+@pytest.mark.parametrize("first", ["walk", "stop"])
+def test_the_walk_after_a_swing_starts_where_the_feet_landed(first: str) -> None:
+    """``landed`` (the measured (left, right) sole x of the swing's landing) replaces the
+    planned landing: the plan starts with the feet there (a normal first step: the right foot
+    in front, its stance; a first stop: the right foot behind, its stance, the left closed
+    ahead), so that its first step's length is measured from where the stance foot stands."""
+    if first == "walk":
+        sc = load_scenario(SCENARIOS / "stair_crack.toml")
+        treads, cmds = sc.treads, commands_from_steps(intended_steps(sc, GRID))
+    else:
+        treads, cmds = cracked_stop(human_s=2.0)
+    k_pm = next(c.k for c in cmds if c.p is Mode.PM)
+    rear, front = landing_feet(treads[cmds[k_pm].to_tread])
+    # the rear foot 1.5 cm short, the front 1.2 cm short of where they were to land
+    rear, front = rear - 0.015, front - 0.012
+    landed = (rear, front) if first == "walk" else (front, rear)
+    _, plan = plan_walk(cmds, k_pm + 1, treads, GRID, PARAMS, landed=landed)
+    r0 = plan.initial_state
+    assert (r0.foot_pos[0][0], r0.foot_pos[1][0]) == pytest.approx(landed, abs=1e-9)
+    assert plan.steps[0].foothold[0] == pytest.approx(landed[1], abs=1e-9)
+    for st in plan.steps:
+        assert GRID.cell(st.command.q).contains(st.apex_velocity, st.step_length)
+
+
 def test_the_walk_to_the_gap_comes_to_rest_over_its_closed_feet(crack) -> None:
     """Before a swing the final stop rests the CoM over the front foot x_K
     (:data:`EDGE_REST_OFFSET`), not ``slm_rest_offset`` behind it as a walk's final stop

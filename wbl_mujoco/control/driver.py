@@ -255,6 +255,7 @@ class ScenarioDriver:
         self.grasp_enabled = grasp_enabled
         self.placement = (LateralPlacement(self.params.com_height) if foot_placement
                           else None)
+        self._landed: tuple[int, tuple[float, float]] | None = None  # (k0, soles' x)
         self.walk, self.plan = self._plan_walk(0)
         self.stop_height = stop_height
         self.stop_posture = (StopPosture(self.plan, stop_height) if stop_height is not None
@@ -310,10 +311,15 @@ class ScenarioDriver:
         return self.walk.k0 + k_local
 
     def _plan_walk(self, k0: int, pinned: Mapping[int, float] | None = None,
-                   soft_cells: bool = False) -> tuple[WalkSpan, Plan]:
-        """The walk from step ``k0`` (:func:`~wbl_mujoco.phase_space.walks.plan_walk`)."""
+                   soft_cells: bool = False, landed: tuple[float, float] | None = None
+                   ) -> tuple[WalkSpan, Plan]:
+        """The walk from step ``k0`` (:func:`~wbl_mujoco.phase_space.walks.plan_walk`); a walk
+        after a swing from where its feet landed (``landed``, or once it has started the
+        landing it was planned from: a replan keeps the start of the walk under way)."""
+        if landed is None and self._landed is not None and self._landed[0] == k0:
+            landed = self._landed[1]
         return plan_walk(self.commands, k0, self.plan_treads, self.grid, self.params,
-                         self.waits, pinned, soft_cells)
+                         self.waits, pinned, soft_cells, landed)
 
     def _plan_changed(self) -> None:
         """Derived state of a new plan: the stop posture, the switch times, the pushes."""
@@ -599,12 +605,22 @@ class ScenarioDriver:
         self._swing_t0 = float(d.time)
 
     def _end_swing(self, d: mujoco.MjData) -> None:
-        """The swing has come to rest on the far tread: the next walk starts from there."""
+        """The swing has come to rest on the far tread: the next walk starts from there,
+        planned again from where the feet came down (the swing lands them within 1-2 cm of
+        the planned landing; a first step planned to its cell's bound from the planned
+        landing measured 0.652 m for [0.55, 0.65] on ``random_50`` draw 5), or, when no plan
+        fits that stance, from the planned landing."""
         assert self._next is not None
         span, plan = self._next
-        if local_commands(self.commands, span) != tuple(st.command for st in plan.steps):
-            # replanned while hanging
-            span, plan = self._plan_walk(span.k0)
+        sole_x = d.site_xpos[self.controller.index.sole_sites][:, 0]
+        landed = (float(sole_x[0]), float(sole_x[1]))
+        try:
+            span, plan = self._plan_walk(span.k0, landed=landed)
+            self._landed = (span.k0, landed)
+        except PlanError:
+            if local_commands(self.commands, span) != tuple(st.command for st in plan.steps):
+                # replanned while hanging
+                span, plan = self._plan_walk(span.k0)
         self.swing, self._next = None, None
         self.walk, self.plan = span, plan
         if self.placement is not None:  # the new walk is planned from where the feet landed

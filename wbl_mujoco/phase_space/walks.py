@@ -121,11 +121,12 @@ draw 9, 1.76 cm)."""
 def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
               grid: KeyframeGrid, params: PlannerParams,
               waits: Mapping[int, float] | None = None,
-              pinned: Mapping[int, float] | None = None, soft_cells: bool = False
-              ) -> tuple[WalkSpan, Plan]:
+              pinned: Mapping[int, float] | None = None, soft_cells: bool = False,
+              landed: tuple[float, float] | None = None) -> tuple[WalkSpan, Plan]:
     """Plan the walk that starts at global step ``k0`` (module docstring): up to the next PM
     step, ending with the feet at the gap's edge; after a swing (``k0`` > 0 following a PM
-    step), from the landing stance (:func:`landing_feet`; a walk that starts with a stop starts
+    step), from the landing stance (:func:`landing_feet`, or ``landed``: the (left, right)
+    sole-centre x [m] where the swing's feet came down; a walk that starts with a stop starts
     in its hold, at rest on those feet; a walk whose last step is a stop ends in its hold,
     the closed front foot at the edge). ``waits`` (global step -> SLM wait [s]) and ``pinned``
     (the walk's own index -> foothold x [m]) and ``soft_cells`` as in :func:`plan_steps`."""
@@ -141,12 +142,16 @@ def plan_walk(commands: Sequence[StepCommand], k0: int, treads: Sequence[Tread],
         rear, front = landing_feet(start)
         if cmds[0].p is Mode.SLM:
             # a stop right after the swing: the landing stance is the stop's closed stance
-            # (its stance foot the rear one, the closed foot the front one)
+            # (its stance foot, the right, the rear one, the closed left foot the front one)
+            if landed is not None:
+                front, rear = landed
             pins.setdefault(0, rear)
             pins.setdefault(1, front)
-        else:
+        else:  # the first stance foot, the right, in front
+            if landed is not None:
+                rear, front = landed
             pins.setdefault(0, front)
-            p = dataclasses.replace(params, initial_rear_gap=LANDING_STAGGER)
+            p = dataclasses.replace(params, initial_rear_gap=front - rear)
     # before a swing the front foot stands at the gap's edge: x_K, where the final stop closes
     # the feet, or where a stop right before the swing (a human beyond the gap) closes its
     # free foot; the plan then ends in that stop's hold (end_in_stop)
